@@ -15,6 +15,7 @@ pub mod numeric;
 pub mod symbolic;
 #[cfg(feature = "parser")]
 pub mod syntax;
+pub mod trig;
 
 pub use dynamics::Dynamics;
 pub use linalg::NotPositiveDefinite;

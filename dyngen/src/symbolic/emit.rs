@@ -269,7 +269,7 @@ fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) -> TokenStr
                     format_ident!("c{}", i + 1),
                     format_ident!("q{}", i + 1),
                 );
-                out.extend(quote!(let (#s, #c) = #q.sin_cos();));
+                out.extend(quote!(let (#s, #c) = ::dyngen::trig::sin_cos(#q);));
             }
         }
     }
@@ -704,6 +704,26 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
                 &pr.inverse_dynamics,
                 &["q", "qd", "qdd", "a"],
                 |o, used| {
+                    // Friction entries are single terms F·q̇_i, F·sign q̇_i: no intermediates.
+                    let mut fb = Body::new(&vi);
+                    let fr: Vec<TokenStream> =
+                        d.friction.iter().map(|p| fb.linear(p, a_start)).collect();
+                    used.extend(fb.used.iter().copied());
+                    if pr.inverse_dynamics_direct {
+                        // o = τ without friction (Newton–Euler form).
+                        let tau: Vec<TokenStream> = (0..n)
+                            .map(|i| {
+                                let t = &o[i];
+                                if d.friction[i].terms.is_empty() {
+                                    quote!(#t)
+                                } else {
+                                    let f = &fr[i];
+                                    quote!(#t + #f)
+                                }
+                            })
+                            .collect();
+                        return vector(&tau);
+                    }
                     // o = [M upper triangle, c, g]; τ = M q̈ + c + g + friction.
                     let mut idx = vec![0usize; n * n];
                     let mut k = 0;
@@ -715,11 +735,6 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
                         }
                     }
                     let tri = k;
-                    // Friction entries are single terms F·q̇_i, F·sign q̇_i: no intermediates.
-                    let mut fb = Body::new(&vi);
-                    let fr: Vec<TokenStream> =
-                        d.friction.iter().map(|p| fb.linear(p, a_start)).collect();
-                    used.extend(fb.used.iter().copied());
                     let tau: Vec<TokenStream> = (0..n)
                         .map(|i| {
                             let (c, g) = (&o[tri + i], &o[tri + n + i]);
@@ -784,7 +799,39 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             .collect();
         quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
     };
-    let regressor_body = finish(d, yb, &["q", "qd", "qdd"], y_matrix);
+    let regressor_body = match &d.programs.regressor {
+        Some(prog) if !monomial => program_body(d, prog, &["q", "qd", "qdd"], |o, used| {
+            // o = Y without friction, row-major; friction terms F·q̇_i, F·sign q̇_i are
+            // added to their coefficient's column.
+            let mut entries: Vec<TokenStream> = o.to_vec();
+            for (i, f) in d.friction.iter().enumerate() {
+                for t in &f.terms {
+                    let Some(&(av, _)) = t.vars.iter().find(|(v, _)| *v >= a_start) else {
+                        continue;
+                    };
+                    let mut factor = tlit(t.coeff.to_f64());
+                    for &(v, e) in t.vars.iter().filter(|(v, _)| *v < a_start) {
+                        used.insert(v);
+                        let id = format_ident!("{}", d.var_name(v));
+                        for _ in 0..e {
+                            factor = quote!(#factor * #id);
+                        }
+                    }
+                    let idx = i * k + (av - a_start);
+                    let prev = &entries[idx];
+                    entries[idx] = quote!(#prev + #factor);
+                }
+            }
+            let cols: Vec<TokenStream> = (0..k)
+                .map(|kk| {
+                    let col: Vec<&TokenStream> = (0..n).map(|i| &entries[i * k + kk]).collect();
+                    quote!([#(#col),*])
+                })
+                .collect();
+            quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
+        }),
+        _ => finish(d, yb, &["q", "qd", "qdd"], y_matrix),
+    };
 
     // model()
     let opt = |e: &Option<Expr>| e.as_ref().map(expr_tokens).unwrap_or_else(|| quote!(0.0));
@@ -873,7 +920,11 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         .filter(|&i| d.kinds[i] == JointKind::Revolute)
         .count();
     let pr = &d.programs;
-    let tau_extra = (n * n, n * n + n);
+    let tau_extra = if pr.inverse_dynamics_direct {
+        (0, 0)
+    } else {
+        (n * n, n * n + n)
+    };
     let op_rows: Vec<TokenStream> = [
         (
             "mass_matrix",
@@ -1025,27 +1076,27 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             }
             #[doc = #m_doc]
             #[inline]
-            pub fn mass_matrix<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
+            pub fn mass_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
                 #mass_body
             }
             /// C(q, q̇) from the Christoffel symbols: C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i.
             #[inline]
-            pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
+            pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
                 #coriolis_body
             }
             #[doc = #c_doc]
             #[inline]
-            pub fn coriolis_vector<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
+            pub fn coriolis_vector<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #cvec_body
             }
             #[doc = #g_doc]
             #[inline]
-            pub fn gravity<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
+            pub fn gravity<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #gravity_body
             }
             /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
             #[inline]
-            pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
+            pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #id_body
             }
             /// The same robot as a numeric [`::dyngen::Model`], for `dyngen::numeric`.
@@ -1064,28 +1115,28 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         impl #model {
             /// Joint friction F_v q̇ + F_c sign(q̇), sign(0) = 0 (zero where none is modelled).
             #[inline]
-            pub fn friction<T: ::dyngen::nalgebra::RealField + Copy>(qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
+            pub fn friction<T: ::dyngen::nalgebra::RealField + Copy + 'static>(qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #friction_body
             }
             /// Kinetic energy T = ½ q̇ᵀ M(q) q̇.
             #[inline]
-            pub fn kinetic_energy<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> T {
+            pub fn kinetic_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> T {
                 #kinetic_body
             }
             /// Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.
             #[inline]
-            pub fn potential_energy<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> T {
+            pub fn potential_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> T {
                 #potential_body
             }
             /// The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.
             #[inline]
-            pub fn regressor<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>) -> ::dyngen::nalgebra::SMatrix<T, #n, #k> {
+            pub fn regressor<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>) -> ::dyngen::nalgebra::SMatrix<T, #n, #k> {
                 #regressor_body
             }
             /// Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free
             /// LDLᵀ solve; an error when M is not positive definite for these numbers.
             #[inline]
-            pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, tau: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite> {
+            pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, tau: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite> {
                 let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
                 let bias = #model::inverse_dynamics(q, qd, &zero, a);
                 ::dyngen::linalg::solve_ldlt(&#model::mass_matrix(q, a), &(tau - bias))
@@ -1184,6 +1235,14 @@ fn program_body(
                     -1 => quote!(T::one() / #b),
                     _ => quote!(#b.powi(#e)),
                 }
+            }
+            Op::Sub(a, b) => {
+                let (a, b) = (slot(a), slot(b));
+                quote!(#a - #b)
+            }
+            Op::Neg(a) => {
+                let a = slot(a);
+                quote!(-#a)
             }
             Op::Assign(v) => slot(v),
         };

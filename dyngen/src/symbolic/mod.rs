@@ -11,6 +11,7 @@
 pub mod emit;
 pub mod kinematics;
 pub mod lagrange;
+pub mod newton_euler;
 pub mod optimize;
 pub mod regroup;
 pub mod ring;
@@ -110,9 +111,17 @@ pub struct Programs {
     pub coriolis_vector: optimize::Program,
     /// g(q): N outputs.
     pub gravity: optimize::Program,
-    /// The pieces of τ optimised together: M's upper triangle (row-major), then C q̇,
-    /// then g; τ_i = Σ_j M_ij q̈_j + c_i + g_i + friction_i is assembled by `emit`.
+    /// τ without friction. When `inverse_dynamics_direct` is false (the expanded
+    /// form), the outputs are M's upper triangle (row-major), then C q̇, then g, and
+    /// τ_i = Σ_j M_ij q̈_j + c_i + g_i is assembled by `emit`; when true (the
+    /// customised Newton–Euler form of [`newton_euler`]), the outputs are τ_1 … τ_N.
+    /// Friction is added by `emit` in both cases.
     pub inverse_dynamics: optimize::Program,
+    /// Whether `inverse_dynamics` outputs τ directly.
+    pub inverse_dynamics_direct: bool,
+    /// The regressor Y without friction (N·K outputs, row-major), in the
+    /// Newton–Euler form; `None` where that form does not apply.
+    pub regressor: Option<optimize::Program>,
 }
 
 impl Derivation {
@@ -266,8 +275,21 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
     let st = setup::setup(spec)?;
     let l = &st.layout;
     let n = l.n;
+    let timing = std::env::var_os("DYNGEN_TIMING").is_some();
+    let step = std::cell::Cell::new(std::time::Instant::now());
+    let lap = |what: &str| {
+        if timing {
+            eprintln!(
+                "dyngen:   {what}: {:.3} s",
+                step.get().elapsed().as_secs_f64()
+            );
+        }
+        step.set(std::time::Instant::now());
+    };
     let motion = kinematics::moving_frames(l, &st.joints, st.convention);
+    lap("moving frames");
     let t = lagrange::kinetic_energy(l, &st.joints, &motion);
+    lap("kinetic energy");
     check("the kinetic energy", &t, &budget)?;
     let u = lagrange::potential_energy(l, &st.joints, &motion, &st.gravity);
     let mut m1 = lagrange::mass_matrix(l, &t);
@@ -315,7 +337,9 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
     entries.extend(f1.iter().cloned());
     let n_dyn_entries = entries.len();
     entries.push(u_var);
+    lap("M, g, U");
     let rg = regroup::regroup(l, &entries, budget.max_coefficients)?;
+    lap("regrouping");
     let kk = rg.coefficients.len();
     let k_dynamics = rg.entries[..n_dyn_entries]
         .iter()
@@ -347,6 +371,7 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
     let potential = regroup::to_stage2(&l2, &rg.entries[idx]);
 
     let coriolis = lagrange::christoffel_coriolis(&l2, &mass);
+    lap("Christoffel symbols");
     let mut cvec = Vec::new();
     for k in 0..n {
         let mut e = l2.zero();
@@ -371,6 +396,7 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         tau.push(e);
     }
     let kinetic = &kinetic * &l2.rational(1, 2);
+    lap("c, tau, T in a");
 
     // Coefficients: tail-only polynomials; strip the configuration part.
     let mut coefficients = Vec::new();
@@ -384,12 +410,33 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         coefficients.push(d);
     }
     let all = |v: &[Poly]| v.iter().map(plain).collect::<Result<Vec<_>, _>>();
-    let programs = Programs {
-        mass: optimize::program(&l2, &mass)?,
-        coriolis: optimize::program(&l2, &coriolis)?,
-        coriolis_vector: optimize::program(&l2, &cvec)?,
-        gravity: optimize::program(&l2, &gravity)?,
-        inverse_dynamics: {
+    // τ, c and g also as customised Newton–Euler programs; the smaller form is emitted.
+    let dyn_coefficients = &rg.coefficients[..k_dynamics];
+    let ne = |velocity, acceleration, gravity| {
+        let terms = newton_euler::Terms {
+            velocity,
+            acceleration,
+            gravity,
+        };
+        newton_euler::program(&st, dyn_coefficients, l2.tail, terms)
+    };
+    let (ne_tau, ne_c, ne_g) = (
+        ne(true, true, true),
+        ne(true, false, false),
+        ne(false, false, true),
+    );
+    lap("Newton–Euler programs");
+    let size = |p: &optimize::Program| {
+        let c = p.counts();
+        c.add + c.mul
+    };
+    let smaller = |expanded: optimize::Program, ne: Option<optimize::Program>| match ne {
+        Some(p) if size(&p) < size(&expanded) => p,
+        _ => expanded,
+    };
+    let (inverse_dynamics, inverse_dynamics_direct) = match ne_tau {
+        Some(p) => (p, true),
+        None => {
             let mut parts = Vec::new();
             for i in 0..n {
                 for j in i..n {
@@ -398,9 +445,34 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             }
             parts.extend(cvec.iter().cloned());
             parts.extend(gravity.iter().cloned());
-            optimize::program(&l2, &parts)?
-        },
+            (optimize::program(&l2, &parts)?, false)
+        }
     };
+    let mass_program = smaller(
+        optimize::program(&l2, &mass)?,
+        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
+    );
+    lap("M program");
+    let coriolis_program = smaller(
+        optimize::program(&l2, &coriolis)?,
+        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true),
+    );
+    lap("C program");
+    let programs = Programs {
+        mass: mass_program,
+        coriolis: coriolis_program,
+        // The Newton–Euler C q̇ is always far smaller (Stanford: 523 against 2096
+        // operations); the expanded one is built only when Newton–Euler does not apply.
+        coriolis_vector: match ne_c {
+            Some(p) => p,
+            None => optimize::program(&l2, &cvec)?,
+        },
+        gravity: smaller(optimize::program(&l2, &gravity)?, ne_g),
+        inverse_dynamics,
+        inverse_dynamics_direct,
+        regressor: newton_euler::regressor_program(&st, dyn_coefficients, kk),
+    };
+    lap("c, g programs");
     Ok(Derivation {
         spec: spec.clone(),
         kinds: l.kinds.clone(),

@@ -30,6 +30,10 @@ pub enum Op {
     Mul(Vec<Slot>),
     /// Integer power.
     Pow(Slot, i64),
+    /// Difference of two slots.
+    Sub(Slot, Slot),
+    /// Negation (counted as an addition).
+    Neg(Slot),
     /// Copy.
     Assign(Slot),
 }
@@ -72,6 +76,7 @@ impl Program {
                 Op::Add(v) => c.add += v.len().saturating_sub(1),
                 Op::Mul(v) => c.mul += v.len().saturating_sub(1),
                 Op::Pow(_, e) => c.mul += (e.unsigned_abs() as usize).saturating_sub(1),
+                Op::Sub(..) | Op::Neg(_) => c.add += 1,
                 Op::Assign(_) => {}
             }
         }

@@ -1,0 +1,1136 @@
+//! Customised recursive Newton–Euler: τ, c = C q̇ and g as nested straight-line programs
+//! in the dynamic coefficients a, instead of evaluating the expanded closed forms.
+//!
+//! Every quantity of the recursion is *graded*: X = Σ_ν ν X_ν, with ν a monomial in the
+//! model's parameters (lengths, masses, centres of mass, inertias, g₀) and X_ν a node
+//! of a hash-consed expression graph over s_i, c_i, q_i, q̇_i, q̈_i in which symbolic
+//! zeros, ones and constants are folded away.
+//!
+//! The generated code takes a, not the parameters. Each a_k = Σ_ν A_kν ν; pick K pivot
+//! monomials P with A_P invertible (Gauss–Jordan over ℚ, low-degree monomials first).
+//! The linear functional L(ν) = (A_P⁻¹ a)_ν on P, 0 elsewhere, maps every a_k-polynomial
+//! to a_k, so τ_j(a) = L(τ_j): since τ_j = Σ_k Y_jk a_k, L(τ_j) = Σ_k Y_jk L(a_k).
+//! L is linear, so it is pushed into the backward pass instead of applied at the end:
+//! with L_λ(X) = L(λX) for a monomial shift λ, a link's wrench under L_λ is an ordinary
+//! Newton–Euler link wrench with "effective parameters" L(λν), and (standard DH,
+//! moments about the joint, in link frame i, r_i = (a_i, d_i sin α_i, d_i cos α_i))
+//!
+//! f^λ_i = L_λ(F_i) + R_{i+1} f^λ_{i+1},
+//! n^λ_i = L_λ(N_i + c_i × F_i) + R_{i+1} n^λ_{i+1} + Σ_ρ r_{i,ρ} × f^{λρ}_i,
+//! τ_i = (Rᵀz) · n¹_i (revolute) or (Rᵀz) · f¹_i (prismatic),
+//!
+//! where F_i = m_i v̇_ci, N_i = I_ci ω̇_i + ω_i × I_ci ω_i. Shifts λ that divide no pivot
+//! contribute nothing and are cut. The forward pass (ω, ω̇, v̇) is the textbook one.
+
+use super::optimize::{Instr, Op, Program, Slot};
+use super::ring::{Layout, Poly};
+use super::setup::{JointPolys, Setup};
+use super::spec::Ratio;
+use crate::model::{Convention, JointKind};
+use std::collections::{BTreeMap, HashMap};
+
+/// Which terms of τ = M q̈ + C q̇ + g + (rotor) to build.
+#[derive(Clone, Copy, Debug)]
+pub struct Terms {
+    /// Velocity terms (C q̇).
+    pub velocity: bool,
+    /// Acceleration terms (M q̈, with rotor inertia).
+    pub acceleration: bool,
+    /// Gravity.
+    pub gravity: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+struct Id(u32);
+
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+enum Node {
+    Const(Ratio),
+    Var(usize),
+    Add(Id, Id),
+    Sub(Id, Id),
+    Mul(Id, Id),
+    Neg(Id),
+}
+
+/// A hash-consed expression graph with constant folding.
+struct Graph {
+    nodes: Vec<Node>,
+    index: HashMap<Node, Id>,
+    overflow: bool,
+}
+
+const ZERO: Id = Id(0);
+const ONE: Id = Id(1);
+
+impl Graph {
+    fn new() -> Graph {
+        let mut g = Graph {
+            nodes: Vec::new(),
+            index: HashMap::new(),
+            overflow: false,
+        };
+        g.intern(Node::Const(Ratio::ZERO));
+        g.intern(Node::Const(Ratio::ONE));
+        g
+    }
+
+    fn intern(&mut self, n: Node) -> Id {
+        if let Some(id) = self.index.get(&n) {
+            return *id;
+        }
+        let id = Id(self.nodes.len() as u32);
+        self.nodes.push(n.clone());
+        self.index.insert(n, id);
+        id
+    }
+
+    fn konst(&mut self, r: Option<Ratio>) -> Id {
+        match r {
+            Some(r) => self.intern(Node::Const(r)),
+            None => {
+                self.overflow = true;
+                ZERO
+            }
+        }
+    }
+
+    fn as_const(&self, a: Id) -> Option<Ratio> {
+        match self.nodes[a.0 as usize] {
+            Node::Const(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    fn neg_of(&self, a: Id) -> Option<Id> {
+        match self.nodes[a.0 as usize] {
+            Node::Neg(x) => Some(x),
+            _ => None,
+        }
+    }
+
+    fn var(&mut self, v: usize) -> Id {
+        self.intern(Node::Var(v))
+    }
+
+    fn neg(&mut self, a: Id) -> Id {
+        if let Some(r) = self.as_const(a) {
+            return self.konst(r.checked_neg());
+        }
+        if let Some(x) = self.neg_of(a) {
+            return x;
+        }
+        if let Node::Sub(x, y) = self.nodes[a.0 as usize] {
+            return self.sub(y, x);
+        }
+        self.intern(Node::Neg(a))
+    }
+
+    fn add(&mut self, a: Id, b: Id) -> Id {
+        if a == ZERO {
+            return b;
+        }
+        if b == ZERO {
+            return a;
+        }
+        if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
+            return self.konst(x.checked_add(y));
+        }
+        if let Some(y) = self.neg_of(b) {
+            return self.sub(a, y);
+        }
+        if let Some(x) = self.neg_of(a) {
+            return self.sub(b, x);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.intern(Node::Add(a, b))
+    }
+
+    fn sub(&mut self, a: Id, b: Id) -> Id {
+        if b == ZERO {
+            return a;
+        }
+        if a == ZERO {
+            return self.neg(b);
+        }
+        if a == b {
+            return ZERO;
+        }
+        if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
+            return self.konst(y.checked_neg().and_then(|y| x.checked_add(y)));
+        }
+        if let Some(y) = self.neg_of(b) {
+            return self.add(a, y);
+        }
+        if let Some(x) = self.neg_of(a) {
+            // −x − b = −(x + b)
+            let s = self.add(x, b);
+            return self.neg(s);
+        }
+        self.intern(Node::Sub(a, b))
+    }
+
+    fn mul(&mut self, a: Id, b: Id) -> Id {
+        if a == ZERO || b == ZERO {
+            return ZERO;
+        }
+        if a == ONE {
+            return b;
+        }
+        if b == ONE {
+            return a;
+        }
+        match (self.as_const(a), self.as_const(b)) {
+            (Some(x), Some(y)) => return self.konst(x.checked_mul(y)),
+            (Some(x), None) if x == Ratio::int(-1) => return self.neg(b),
+            (None, Some(y)) if y == Ratio::int(-1) => return self.neg(a),
+            _ => {}
+        }
+        // Signs move outwards, where an enclosing sum absorbs them.
+        if let Some(x) = self.neg_of(a) {
+            let p = self.mul(x, b);
+            return self.neg(p);
+        }
+        if let Some(y) = self.neg_of(b) {
+            let p = self.mul(a, y);
+            return self.neg(p);
+        }
+        if let Some(x) = self.as_const(a) {
+            if x.num < 0 {
+                let c = self.konst(x.checked_neg());
+                let p = self.mul(c, b);
+                return self.neg(p);
+            }
+        }
+        if let Some(y) = self.as_const(b) {
+            if y.num < 0 {
+                let c = self.konst(y.checked_neg());
+                let p = self.mul(a, c);
+                return self.neg(p);
+            }
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.intern(Node::Mul(a, b))
+    }
+
+    /// ∂root/∂x_var by forward differentiation of the graph (memoised per variable).
+    fn derivative(&mut self, root: Id, var: usize, memo: &mut HashMap<Id, Id>) -> Id {
+        if let Some(d) = memo.get(&root) {
+            return *d;
+        }
+        let d = match self.nodes[root.0 as usize].clone() {
+            Node::Const(_) => ZERO,
+            Node::Var(v) => {
+                if v == var {
+                    ONE
+                } else {
+                    ZERO
+                }
+            }
+            Node::Add(a, b) => {
+                let (da, db) = (self.derivative(a, var, memo), self.derivative(b, var, memo));
+                self.add(da, db)
+            }
+            Node::Sub(a, b) => {
+                let (da, db) = (self.derivative(a, var, memo), self.derivative(b, var, memo));
+                self.sub(da, db)
+            }
+            Node::Mul(a, b) => {
+                let (da, db) = (self.derivative(a, var, memo), self.derivative(b, var, memo));
+                let l = self.mul(da, b);
+                let r = self.mul(a, db);
+                self.add(l, r)
+            }
+            Node::Neg(a) => {
+                let da = self.derivative(a, var, memo);
+                self.neg(da)
+            }
+        };
+        memo.insert(root, d);
+        d
+    }
+}
+
+/// Exponents of the parameter ("tail") variables.
+type Mono = Vec<u16>;
+/// A graded value Σ_ν ν X_ν (no zero entries).
+type G = BTreeMap<Mono, Id>;
+type GV = [G; 3];
+
+fn mono_add(a: &Mono, b: &Mono) -> Mono {
+    a.iter().zip(b).map(|(x, y)| x + y).collect()
+}
+
+struct Ne<'a> {
+    g: Graph,
+    l: &'a Layout,
+    width: usize,
+    /// L on the pivot monomials (A_P⁻¹ a as combinations of a_k).
+    pivots: BTreeMap<Mono, Vec<(usize, Ratio)>>,
+    a_start: usize,
+    lcache: HashMap<Mono, Id>,
+    /// Regressor column k: L with a = e_k (constants instead of a-combinations).
+    column: Option<usize>,
+}
+
+impl Ne<'_> {
+    fn zero_mono(&self) -> Mono {
+        vec![0; self.width]
+    }
+
+    fn scalar(&self, id: Id) -> G {
+        let mut g = G::new();
+        if id != ZERO {
+            g.insert(self.zero_mono(), id);
+        }
+        g
+    }
+
+    /// A stage-1 polynomial as a graded value.
+    fn lift(&mut self, p: &Poly) -> G {
+        let tail = self.l.tail;
+        let mut out = G::new();
+        for t in p {
+            let num = i128::try_from(t.coefficient.numerator()).ok();
+            let den = i128::try_from(t.coefficient.denominator()).ok();
+            let c = match (num, den) {
+                (Some(n), Some(d)) => Ratio::new(n, d),
+                _ => None,
+            };
+            let mut node = self.g.konst(c);
+            for (v, e) in t.exponents[..tail].iter().enumerate() {
+                for _ in 0..*e {
+                    let x = self.g.var(v);
+                    node = self.g.mul(node, x);
+                }
+            }
+            let key: Mono = t.exponents[tail..].to_vec();
+            let prev = out.get(&key).copied().unwrap_or(ZERO);
+            let s = self.g.add(prev, node);
+            out.insert(key, s);
+        }
+        out.retain(|_, v| *v != ZERO);
+        out
+    }
+
+    fn gadd(&mut self, a: &G, b: &G) -> G {
+        let mut out = a.clone();
+        for (m, y) in b {
+            let x = out.get(m).copied().unwrap_or(ZERO);
+            let s = self.g.add(x, *y);
+            out.insert(m.clone(), s);
+        }
+        out.retain(|_, v| *v != ZERO);
+        out
+    }
+
+    fn gsub(&mut self, a: &G, b: &G) -> G {
+        let mut out = a.clone();
+        for (m, y) in b {
+            let x = out.get(m).copied().unwrap_or(ZERO);
+            let s = self.g.sub(x, *y);
+            out.insert(m.clone(), s);
+        }
+        out.retain(|_, v| *v != ZERO);
+        out
+    }
+
+    fn gmul(&mut self, a: &G, b: &G) -> G {
+        let mut out = G::new();
+        for (ma, x) in a {
+            for (mb, y) in b {
+                let m = mono_add(ma, mb);
+                let p = self.g.mul(*x, *y);
+                let prev = out.get(&m).copied().unwrap_or(ZERO);
+                let s = self.g.add(prev, p);
+                out.insert(m, s);
+            }
+        }
+        out.retain(|_, v| *v != ZERO);
+        out
+    }
+
+    fn vadd(&mut self, a: &GV, b: &GV) -> GV {
+        [
+            self.gadd(&a[0], &b[0]),
+            self.gadd(&a[1], &b[1]),
+            self.gadd(&a[2], &b[2]),
+        ]
+    }
+
+    fn cross(&mut self, a: &GV, b: &GV) -> GV {
+        let mut comp = |i: usize, j: usize| {
+            let p = self.gmul(&a[i], &b[j]);
+            let q = self.gmul(&a[j], &b[i]);
+            self.gsub(&p, &q)
+        };
+        [comp(1, 2), comp(2, 0), comp(0, 1)]
+    }
+
+    fn scale(&mut self, s: &G, v: &GV) -> GV {
+        [
+            self.gmul(s, &v[0]),
+            self.gmul(s, &v[1]),
+            self.gmul(s, &v[2]),
+        ]
+    }
+
+    /// Rᵀ v.
+    fn rot_t(&mut self, r: &[[G; 3]; 3], v: &GV) -> GV {
+        let mut row = |k: usize| {
+            let a = self.gmul(&r[0][k], &v[0]);
+            let b = self.gmul(&r[1][k], &v[1]);
+            let c = self.gmul(&r[2][k], &v[2]);
+            let ab = self.gadd(&a, &b);
+            self.gadd(&ab, &c)
+        };
+        [row(0), row(1), row(2)]
+    }
+
+    /// I v for I = [xx, yy, zz, xy, xz, yz].
+    fn inertia_mul(&mut self, i: &[G; 6], v: &GV) -> GV {
+        let [xx, yy, zz, xy, xz, yz] = i;
+        let mut lin = |a: &G, b: &G, c: &G| {
+            let p = self.gmul(a, &v[0]);
+            let q = self.gmul(b, &v[1]);
+            let r = self.gmul(c, &v[2]);
+            let pq = self.gadd(&p, &q);
+            self.gadd(&pq, &r)
+        };
+        [lin(xx, xy, xz), lin(xy, yy, yz), lin(xz, yz, zz)]
+    }
+
+    /// L(μ) as a node: the pivot's combination of a_k, or zero.
+    fn ell(&mut self, mu: &Mono) -> Id {
+        if let Some(id) = self.lcache.get(mu) {
+            return *id;
+        }
+        let id = match self.pivots.get(mu).cloned() {
+            None => ZERO,
+            Some(combo) if self.column.is_some() => {
+                let k = self.column;
+                match combo.iter().find(|(j, _)| Some(*j) == k) {
+                    Some((_, r)) => self.g.konst(Some(*r)),
+                    None => ZERO,
+                }
+            }
+            Some(combo) => {
+                let mut acc = ZERO;
+                for (k, r) in combo {
+                    let a = self.g.var(self.a_start + k);
+                    let c = self.g.konst(Some(r));
+                    let t = self.g.mul(c, a);
+                    acc = self.g.add(acc, t);
+                }
+                acc
+            }
+        };
+        self.lcache.insert(mu.clone(), id);
+        id
+    }
+
+    /// Whether λ divides some pivot monomial (otherwise L_λ vanishes).
+    fn useful(&self, lambda: &Mono) -> bool {
+        self.pivots
+            .keys()
+            .any(|p| p.iter().zip(lambda).all(|(a, b)| a >= b))
+    }
+
+    /// L_λ(x) = Σ_ν L(λν) x_ν.
+    fn apply(&mut self, lambda: &Mono, x: &G) -> Id {
+        let mut acc = ZERO;
+        for (nu, xn) in x {
+            let mu = mono_add(lambda, nu);
+            let l = self.ell(&mu);
+            if l != ZERO {
+                let t = self.g.mul(l, *xn);
+                acc = self.g.add(acc, t);
+            }
+        }
+        acc
+    }
+
+    fn apply_v(&mut self, lambda: &Mono, x: &GV) -> [Id; 3] {
+        [
+            self.apply(lambda, &x[0]),
+            self.apply(lambda, &x[1]),
+            self.apply(lambda, &x[2]),
+        ]
+    }
+}
+
+/// Per-link data of the backward pass.
+#[derive(Clone)]
+struct Link {
+    kind: JointKind,
+    /// ⁱ⁻¹R_i.
+    r: [[G; 3]; 3],
+    /// Standard DH: r_i = (a_i, d_i sin α_i, d_i cos α_i) in frame i. Modified DH:
+    /// ⁱ⁻¹p_i in frame i − 1.
+    offset: GV,
+    /// F_i = m_i v̇_ci.
+    force: GV,
+    /// N_i + c_i × F_i (moment about the link frame's origin).
+    moment: GV,
+    /// G² J_m q̈_i.
+    rotor: G,
+}
+
+type Wrench = ([Id; 3], [Id; 3]);
+
+struct Backward<'a, 'b> {
+    ne: &'a mut Ne<'b>,
+    links: Vec<Link>,
+    convention: Convention,
+    memo: HashMap<(usize, Mono), Wrench>,
+}
+
+impl Backward<'_, '_> {
+    /// R (3×3 graded) times the child's carried vector, under shift λ:
+    /// Σ_m Σ_ρ R_km,ρ · v^{λρ}_m.
+    fn rot_carried(&mut self, child: usize, lambda: &Mono, moment: bool) -> [Id; 3] {
+        let r = self.links[child].r.clone();
+        let mut out = [ZERO; 3];
+        for (k, row) in r.iter().enumerate() {
+            let mut acc = ZERO;
+            for (m, entry) in row.iter().enumerate() {
+                for (rho, x) in entry {
+                    let shifted = mono_add(lambda, rho);
+                    let w = self.wrench(child, &shifted);
+                    let v = if moment { w.1[m] } else { w.0[m] };
+                    let t = self.ne.g.mul(*x, v);
+                    acc = self.ne.g.add(acc, t);
+                }
+            }
+            out[k] = acc;
+        }
+        out
+    }
+
+    fn cross_into(&mut self, acc: &mut [Id; 3], a: &[Id; 3], b: &[Id; 3]) {
+        let g = &mut self.ne.g;
+        for (k, (i, j)) in [(1, 2), (2, 0), (0, 1)].into_iter().enumerate() {
+            let p = g.mul(a[i], b[j]);
+            let q = g.mul(a[j], b[i]);
+            let d = g.sub(p, q);
+            acc[k] = g.add(acc[k], d);
+        }
+    }
+
+    /// (f^λ_i, n^λ_i).
+    fn wrench(&mut self, i: usize, lambda: &Mono) -> Wrench {
+        if let Some(w) = self.memo.get(&(i, lambda.clone())) {
+            return *w;
+        }
+        if !self.ne.useful(lambda) {
+            return ([ZERO; 3], [ZERO; 3]);
+        }
+        let force = self.links[i].force.clone();
+        let moment = self.links[i].moment.clone();
+        let mut f = self.ne.apply_v(lambda, &force);
+        let mut n = self.ne.apply_v(lambda, &moment);
+        let has_child = i + 1 < self.links.len();
+        match self.convention {
+            Convention::Standard => {
+                if has_child {
+                    let cf = self.rot_carried(i + 1, lambda, false);
+                    let cn = self.rot_carried(i + 1, lambda, true);
+                    for k in 0..3 {
+                        f[k] = self.ne.g.add(f[k], cf[k]);
+                        n[k] = self.ne.g.add(n[k], cn[k]);
+                    }
+                }
+                // + Σ_ρ r_ρ × f^{λρ}_i (ρ = 1 is f itself).
+                let offset = self.links[i].offset.clone();
+                let mut by_rho: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
+                for (k, comp) in offset.iter().enumerate() {
+                    for (rho, x) in comp {
+                        by_rho.entry(rho.clone()).or_insert([ZERO; 3])[k] = *x;
+                    }
+                }
+                for (rho, r) in by_rho {
+                    let fr = if rho.iter().all(|e| *e == 0) {
+                        f
+                    } else {
+                        let shifted = mono_add(lambda, &rho);
+                        self.wrench(i, &shifted).0
+                    };
+                    self.cross_into(&mut n, &r, &fr);
+                }
+            }
+            Convention::Modified => {
+                if has_child {
+                    let cf = self.rot_carried(i + 1, lambda, false);
+                    let cn = self.rot_carried(i + 1, lambda, true);
+                    for k in 0..3 {
+                        f[k] = self.ne.g.add(f[k], cf[k]);
+                        n[k] = self.ne.g.add(n[k], cn[k]);
+                    }
+                    // + Σ_ρ p_{i+1,ρ} × (R_{i+1} f_{i+1})^{λρ}.
+                    let offset = self.links[i + 1].offset.clone();
+                    let mut by_rho: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
+                    for (k, comp) in offset.iter().enumerate() {
+                        for (rho, x) in comp {
+                            by_rho.entry(rho.clone()).or_insert([ZERO; 3])[k] = *x;
+                        }
+                    }
+                    for (rho, p) in by_rho {
+                        let shifted = mono_add(lambda, &rho);
+                        let rf = self.rot_carried(i + 1, &shifted, false);
+                        self.cross_into(&mut n, &p, &rf);
+                    }
+                }
+            }
+        }
+        let w = (f, n);
+        self.memo.insert((i, lambda.clone()), w);
+        w
+    }
+}
+
+/// The Newton–Euler program for the selected terms of τ (without friction), outputs
+/// τ_1 … τ_N; `None` when the method does not apply to this model (parameters inside
+/// trigonometric functions, where monomials are not independent) or numbers overflow.
+pub fn program(st: &Setup, coefficients: &[Poly], a_start: usize, terms: Terms) -> Option<Program> {
+    let l = &st.layout;
+    if !l.trig_pairs.is_empty() {
+        return None;
+    }
+    // The pivot choice changes the size of the program; a few orders are tried (each
+    // costs milliseconds) and the smallest program kept.
+    (0..PIVOT_ORDERS)
+        .filter_map(|order| program_with(st, coefficients, a_start, terms, order))
+        .min_by_key(|p| {
+            let c = p.counts();
+            c.add + c.mul
+        })
+}
+
+const PIVOT_ORDERS: u8 = 4;
+
+fn program_with(
+    st: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+    terms: Terms,
+    order: u8,
+) -> Option<Program> {
+    let l = &st.layout;
+    let width = l.nvars() - l.tail;
+    let pivots = choose_pivots(l, coefficients, order)?;
+    let mut ne = Ne {
+        g: Graph::new(),
+        l,
+        width,
+        pivots,
+        a_start,
+        lcache: HashMap::new(),
+        column: None,
+    };
+    let links = forward(&mut ne, &st.joints, &st.gravity, st.convention, terms);
+    let outs = taus(&mut ne, links, st.convention);
+    if ne.g.overflow {
+        return None;
+    }
+    Some(lower(&ne.g, &outs))
+}
+
+/// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
+fn taus(ne: &mut Ne, links: Vec<Link>, convention: Convention) -> Vec<Id> {
+    let width = ne.width;
+    let n = links.len();
+    let mut bw = Backward {
+        ne,
+        links,
+        convention,
+        memo: HashMap::new(),
+    };
+    let unit = vec![0u16; width];
+    let mut outs = Vec::with_capacity(n);
+    for i in 0..n {
+        let kind = bw.links[i].kind;
+        let tau = match convention {
+            Convention::Standard => {
+                // Joint axis z_{i−1} in frame i: the last row of R.
+                let axis = bw.links[i].r[2].clone();
+                let mut acc = ZERO;
+                for (k, comp) in axis.iter().enumerate() {
+                    for (rho, x) in comp {
+                        let w = bw.wrench(i, &mono_add(&unit, rho));
+                        let v = match kind {
+                            JointKind::Revolute => w.1[k],
+                            JointKind::Prismatic => w.0[k],
+                        };
+                        let t = bw.ne.g.mul(*x, v);
+                        acc = bw.ne.g.add(acc, t);
+                    }
+                }
+                acc
+            }
+            Convention::Modified => {
+                let w = bw.wrench(i, &unit);
+                match kind {
+                    JointKind::Revolute => w.1[2],
+                    JointKind::Prismatic => w.0[2],
+                }
+            }
+        };
+        let rotor = bw.links[i].rotor.clone();
+        let r = bw.ne.apply(&unit, &rotor);
+        outs.push(bw.ne.g.add(tau, r));
+    }
+    outs
+}
+
+/// M(q) (N² outputs, row-major) as ∂τ/∂q̈ of the acceleration-only Newton–Euler τ,
+/// and C(q, q̇) as ½ ∂c/∂q̇ of its velocity-only c: c = Σ_ij Γ_kij q̇_i q̇_j with the
+/// Christoffel symbols Γ_kij symmetric in i, j, so ∂c_k/∂q̇_j = 2 Σ_i Γ_kij q̇_i =
+/// 2 C_kj. `None` as for [`program`].
+pub fn matrix_program(
+    st: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+    coriolis: bool,
+) -> Option<Program> {
+    if !st.layout.trig_pairs.is_empty() {
+        return None;
+    }
+    (0..PIVOT_ORDERS)
+        .filter_map(|order| matrix_with(st, coefficients, a_start, coriolis, order))
+        .min_by_key(|p| {
+            let c = p.counts();
+            c.add + c.mul
+        })
+}
+
+fn matrix_with(
+    st: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+    coriolis: bool,
+    order: u8,
+) -> Option<Program> {
+    let l = &st.layout;
+    let pivots = choose_pivots(l, coefficients, order)?;
+    let mut ne = Ne {
+        g: Graph::new(),
+        l,
+        width: l.nvars() - l.tail,
+        pivots,
+        a_start,
+        lcache: HashMap::new(),
+        column: None,
+    };
+    let terms = Terms {
+        velocity: coriolis,
+        acceleration: !coriolis,
+        gravity: false,
+    };
+    let links = forward(&mut ne, &st.joints, &st.gravity, st.convention, terms);
+    let outs = taus(&mut ne, links, st.convention);
+    let n = outs.len();
+    let half = ne.g.konst(Ratio::new(1, 2));
+    let mut m = vec![ZERO; n * n];
+    for j in 0..n {
+        let var = if coriolis { l.qd(j) } else { l.qdd(j) };
+        let mut memo = HashMap::new();
+        for i in 0..n {
+            if !coriolis && i > j {
+                continue;
+            }
+            let d = ne.g.derivative(outs[i], var, &mut memo);
+            if coriolis {
+                m[i * n + j] = ne.g.mul(half, d);
+            } else {
+                m[i * n + j] = d;
+                m[j * n + i] = d;
+            }
+        }
+    }
+    if ne.g.overflow {
+        return None;
+    }
+    Some(lower(&ne.g, &m))
+}
+
+/// The regressor Y (τ = Y a without friction) as one program with N·`columns`
+/// outputs, row-major; column k is the Newton–Euler τ under L with a = e_k, all
+/// columns sharing the forward pass. `None` as for [`program`].
+pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> Option<Program> {
+    if !st.layout.trig_pairs.is_empty() {
+        return None;
+    }
+    (0..PIVOT_ORDERS)
+        .filter_map(|order| regressor_with(st, coefficients, columns, order))
+        .min_by_key(|p| {
+            let c = p.counts();
+            c.add + c.mul
+        })
+}
+
+fn regressor_with(st: &Setup, coefficients: &[Poly], columns: usize, order: u8) -> Option<Program> {
+    let l = &st.layout;
+    let pivots = choose_pivots(l, coefficients, order)?;
+    let mut ne = Ne {
+        g: Graph::new(),
+        l,
+        width: l.nvars() - l.tail,
+        pivots,
+        a_start: 0,
+        lcache: HashMap::new(),
+        column: None,
+    };
+    let all = Terms {
+        velocity: true,
+        acceleration: true,
+        gravity: true,
+    };
+    let links = forward(&mut ne, &st.joints, &st.gravity, st.convention, all);
+    let n = links.len();
+    let mut outs = vec![ZERO; n * columns];
+    for k in 0..coefficients.len().min(columns) {
+        ne.column = Some(k);
+        ne.lcache.clear();
+        let t = taus(&mut ne, links.clone(), st.convention);
+        for (i, id) in t.into_iter().enumerate() {
+            outs[i * columns + k] = id;
+        }
+    }
+    if ne.g.overflow {
+        return None;
+    }
+    Some(lower(&ne.g, &outs))
+}
+
+fn forward(
+    ne: &mut Ne,
+    joints: &[JointPolys],
+    gravity: &[Poly; 3],
+    convention: Convention,
+    terms: Terms,
+) -> Vec<Link> {
+    let l = ne.l;
+    let zero: GV = [G::new(), G::new(), G::new()];
+    let mut omega = zero.clone();
+    let mut omega_dot = zero.clone();
+    let mut acc = if terms.gravity {
+        // v̇_0 = −g₀.
+        let g: Vec<G> = gravity.iter().map(|p| ne.lift(&(&l.zero() - p))).collect();
+        [g[0].clone(), g[1].clone(), g[2].clone()]
+    } else {
+        zero.clone()
+    };
+    let mut links = Vec::with_capacity(joints.len());
+    for (i, j) in joints.iter().enumerate() {
+        let ct = ne.lift(&j.cos_theta);
+        let st = ne.lift(&j.sin_theta);
+        let ca = ne.lift(&j.cos_alpha);
+        let sa = ne.lift(&j.sin_alpha);
+        let a = ne.lift(&j.a);
+        let d = ne.lift(&j.d);
+        let neg = |ne: &mut Ne, x: &G| ne.gsub(&G::new(), x);
+        let qd = if terms.velocity {
+            let v = ne.g.var(l.qd(i));
+            ne.scalar(v)
+        } else {
+            G::new()
+        };
+        let qdd = if terms.acceleration {
+            let v = ne.g.var(l.qdd(i));
+            ne.scalar(v)
+        } else {
+            G::new()
+        };
+        let (r, offset) = match convention {
+            Convention::Standard => {
+                let stca = ne.gmul(&st, &ca);
+                let stsa = ne.gmul(&st, &sa);
+                let ctca = ne.gmul(&ct, &ca);
+                let ctsa = ne.gmul(&ct, &sa);
+                let r = [
+                    [ct.clone(), neg(ne, &stca), stsa],
+                    [st.clone(), ctca, neg(ne, &ctsa)],
+                    [G::new(), sa.clone(), ca.clone()],
+                ];
+                let dsa = ne.gmul(&d, &sa);
+                let dca = ne.gmul(&d, &ca);
+                (r, [a.clone(), dsa, dca])
+            }
+            Convention::Modified => {
+                let stca = ne.gmul(&st, &ca);
+                let ctca = ne.gmul(&ct, &ca);
+                let stsa = ne.gmul(&st, &sa);
+                let ctsa = ne.gmul(&ct, &sa);
+                let r = [
+                    [ct.clone(), neg(ne, &st), G::new()],
+                    [stca, ctca, neg(ne, &sa)],
+                    [stsa, ctsa, ca.clone()],
+                ];
+                let dsa = ne.gmul(&d, &sa);
+                let dca = ne.gmul(&d, &ca);
+                (r, [a.clone(), neg(ne, &dsa), dca])
+            }
+        };
+        let z: GV = [G::new(), G::new(), ne.scalar(ONE)];
+        let revolute = j.kind == JointKind::Revolute;
+        let (w, wd, vd) = match convention {
+            Convention::Standard => {
+                // ω_i = Rᵀ(ω + q̇ z), ω̇_i = Rᵀ(ω̇ + q̈ z + q̇ ω × z) (revolute).
+                let (w_in, wd_in) = if revolute {
+                    let qz = ne.scale(&qd, &z);
+                    let w_in = ne.vadd(&omega, &qz);
+                    let qddz = ne.scale(&qdd, &z);
+                    let wxz = ne.cross(&omega, &z);
+                    let qwxz = ne.scale(&qd, &wxz);
+                    let t = ne.vadd(&omega_dot, &qddz);
+                    (w_in, ne.vadd(&t, &qwxz))
+                } else {
+                    (omega.clone(), omega_dot.clone())
+                };
+                let w = ne.rot_t(&r, &w_in);
+                let wd = ne.rot_t(&r, &wd_in);
+                let acc_in = if revolute {
+                    acc.clone()
+                } else {
+                    let qddz = ne.scale(&qdd, &z);
+                    ne.vadd(&acc, &qddz)
+                };
+                let mut vd = ne.rot_t(&r, &acc_in);
+                let a1 = ne.cross(&wd, &offset);
+                let wr = ne.cross(&w, &offset);
+                let a2 = ne.cross(&w, &wr);
+                vd = ne.vadd(&vd, &a1);
+                vd = ne.vadd(&vd, &a2);
+                if !revolute {
+                    // 2 q̇ ω_i × Rᵀz.
+                    let rz: GV = [r[2][0].clone(), r[2][1].clone(), r[2][2].clone()];
+                    let wxz = ne.cross(&w, &rz);
+                    let two = ne.g.konst(Some(Ratio::int(2)));
+                    let two = ne.scalar(two);
+                    let tq = ne.gmul(&two, &qd);
+                    let c = ne.scale(&tq, &wxz);
+                    vd = ne.vadd(&vd, &c);
+                }
+                (w, wd, vd)
+            }
+            Convention::Modified => {
+                // v̇_i = Rᵀ(v̇ + ω̇ × p + ω × (ω × p)) [+ 2 ω_i × q̇ z + q̈ z].
+                let a1 = ne.cross(&omega_dot, &offset);
+                let wp = ne.cross(&omega, &offset);
+                let a2 = ne.cross(&omega, &wp);
+                let t = ne.vadd(&acc, &a1);
+                let t = ne.vadd(&t, &a2);
+                let mut vd = ne.rot_t(&r, &t);
+                let mut w = ne.rot_t(&r, &omega);
+                let mut wd = ne.rot_t(&r, &omega_dot);
+                if revolute {
+                    let qz = ne.scale(&qd, &z);
+                    let wxqz = ne.cross(&w, &qz);
+                    let qddz = ne.scale(&qdd, &z);
+                    wd = ne.vadd(&wd, &wxqz);
+                    wd = ne.vadd(&wd, &qddz);
+                    w = ne.vadd(&w, &qz);
+                } else {
+                    let qz = ne.scale(&qd, &z);
+                    let wxqz = ne.cross(&w, &qz);
+                    let two = ne.g.konst(Some(Ratio::int(2)));
+                    let two = ne.scalar(two);
+                    let c = ne.scale(&two, &wxqz);
+                    let qddz = ne.scale(&qdd, &z);
+                    vd = ne.vadd(&vd, &c);
+                    vd = ne.vadd(&vd, &qddz);
+                }
+                (w, wd, vd)
+            }
+        };
+        // The link: F = m v̇_c, N + c × F about the frame's origin.
+        let com: GV = [ne.lift(&j.com[0]), ne.lift(&j.com[1]), ne.lift(&j.com[2])];
+        let inertia: [G; 6] = std::array::from_fn(|k| ne.lift(&j.inertia[k]));
+        let mass = ne.lift(&j.mass);
+        let t1 = ne.cross(&wd, &com);
+        let wc = ne.cross(&w, &com);
+        let t2 = ne.cross(&w, &wc);
+        let vc = ne.vadd(&vd, &t1);
+        let vc = ne.vadd(&vc, &t2);
+        let force = ne.scale(&mass, &vc);
+        let iwd = ne.inertia_mul(&inertia, &wd);
+        let iw = ne.inertia_mul(&inertia, &w);
+        let wiw = ne.cross(&w, &iw);
+        let cf = ne.cross(&com, &force);
+        let moment = ne.vadd(&iwd, &wiw);
+        let moment = ne.vadd(&moment, &cf);
+        let rotor = match &j.rotor {
+            Some(p) => {
+                let jr = ne.lift(p);
+                ne.gmul(&jr, &qdd)
+            }
+            None => G::new(),
+        };
+        links.push(Link {
+            kind: j.kind,
+            r,
+            offset,
+            force,
+            moment,
+            rotor,
+        });
+        omega = w;
+        omega_dot = wd;
+        acc = vd;
+    }
+    links
+}
+
+/// Pivot monomials and L on them: Gauss–Jordan on the rows a_k = Σ_ν A_kν ν, choosing
+/// per row the admissible monomial of lowest degree (then lowest parameter index).
+fn choose_pivots(
+    l: &Layout,
+    coefficients: &[Poly],
+    order: u8,
+) -> Option<BTreeMap<Mono, Vec<(usize, Ratio)>>> {
+    let tail = l.tail;
+    // Orders: lowest degree first, ties broken by the last (or first) parameter the
+    // monomial uses, lowest or highest; parameters of links near the base come first.
+    let key = |m: &Mono| {
+        let deg: u32 = m.iter().map(|e| *e as u32).sum();
+        let last = m.iter().rposition(|e| *e > 0).unwrap_or(0) as i64;
+        let first = m.iter().position(|e| *e > 0).unwrap_or(0) as i64;
+        let tie = match order {
+            0 => last,
+            1 => -last,
+            2 => first,
+            _ => -first,
+        };
+        (deg, tie, m.clone())
+    };
+    // Each pivot: (column, row over monomials, combination of a_k).
+    type Row = BTreeMap<Mono, Ratio>;
+    type Rhs = BTreeMap<usize, Ratio>;
+    let mut done: Vec<(Mono, Row, Rhs)> = Vec::new();
+    let sub_scaled =
+        |x: &mut BTreeMap<Mono, Ratio>, y: &BTreeMap<Mono, Ratio>, c: Ratio| -> Option<()> {
+            for (m, v) in y {
+                let e = x.get(m).copied().unwrap_or(Ratio::ZERO);
+                let n = e.checked_add(v.checked_mul(c)?.checked_neg()?)?;
+                if n.is_zero() {
+                    x.remove(m);
+                } else {
+                    x.insert(m.clone(), n);
+                }
+            }
+            Some(())
+        };
+    let sub_scaled_rhs = |x: &mut Rhs, y: &Rhs, c: Ratio| -> Option<()> {
+        for (m, v) in y {
+            let e = x.get(m).copied().unwrap_or(Ratio::ZERO);
+            let n = e.checked_add(v.checked_mul(c)?.checked_neg()?)?;
+            if n.is_zero() {
+                x.remove(m);
+            } else {
+                x.insert(*m, n);
+            }
+        }
+        Some(())
+    };
+    for (k, a) in coefficients.iter().enumerate() {
+        let mut row = Row::new();
+        for t in a {
+            let n = i128::try_from(t.coefficient.numerator()).ok()?;
+            let d = i128::try_from(t.coefficient.denominator()).ok()?;
+            row.insert(t.exponents[tail..].to_vec(), Ratio::new(n, d)?);
+        }
+        let mut rhs = Rhs::new();
+        rhs.insert(k, Ratio::ONE);
+        for (col, prow, prhs) in &done {
+            if let Some(c) = row.get(col).copied() {
+                sub_scaled(&mut row, prow, c)?;
+                sub_scaled_rhs(&mut rhs, prhs, c)?;
+            }
+        }
+        let col = row.keys().min_by_key(|m| key(m))?.clone();
+        let c = row[&col];
+        let inv = Ratio::ONE.checked_div(c)?;
+        for v in row.values_mut() {
+            *v = v.checked_mul(inv)?;
+        }
+        for v in rhs.values_mut() {
+            *v = v.checked_mul(inv)?;
+        }
+        for (_, prow, prhs) in done.iter_mut() {
+            if let Some(e) = prow.get(&col).copied() {
+                sub_scaled(prow, &row, e)?;
+                sub_scaled_rhs(prhs, &rhs, e)?;
+            }
+        }
+        done.push((col, row, rhs));
+    }
+    Some(
+        done.into_iter()
+            .map(|(col, _, rhs)| (col, rhs.into_iter().collect()))
+            .collect(),
+    )
+}
+
+/// The reachable part of the graph as a program, nodes in creation (topological) order.
+fn lower(g: &Graph, outs: &[Id]) -> Program {
+    let mut live = vec![false; g.nodes.len()];
+    let mut stack: Vec<Id> = outs.to_vec();
+    while let Some(id) = stack.pop() {
+        if live[id.0 as usize] {
+            continue;
+        }
+        live[id.0 as usize] = true;
+        match g.nodes[id.0 as usize] {
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                stack.push(a);
+                stack.push(b);
+            }
+            Node::Neg(a) => stack.push(a),
+            Node::Const(_) | Node::Var(_) => {}
+        }
+    }
+    let mut slot_of: Vec<Option<Slot>> = vec![None; g.nodes.len()];
+    let mut instrs = Vec::new();
+    let mut temps = 0;
+    for (i, node) in g.nodes.iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        let s = |id: &Id, slots: &[Option<Slot>]| {
+            slots[id.0 as usize].clone().expect("operand before use")
+        };
+        let op = match node {
+            Node::Const(r) => {
+                slot_of[i] = Some(Slot::Const(r.to_f64()));
+                continue;
+            }
+            Node::Var(v) => {
+                slot_of[i] = Some(Slot::Var(*v));
+                continue;
+            }
+            Node::Add(a, b) => Op::Add(vec![s(a, &slot_of), s(b, &slot_of)]),
+            Node::Mul(a, b) => Op::Mul(vec![s(a, &slot_of), s(b, &slot_of)]),
+            Node::Sub(a, b) => Op::Sub(s(a, &slot_of), s(b, &slot_of)),
+            Node::Neg(a) => Op::Neg(s(a, &slot_of)),
+        };
+        let out = Slot::Temp(temps);
+        temps += 1;
+        instrs.push(Instr {
+            out: out.clone(),
+            op,
+        });
+        slot_of[i] = Some(out);
+    }
+    for (k, id) in outs.iter().enumerate() {
+        let v = slot_of[id.0 as usize].clone().unwrap_or(Slot::Const(0.0));
+        instrs.push(Instr {
+            out: Slot::Out(k),
+            op: Op::Assign(v),
+        });
+    }
+    Program {
+        instrs,
+        temps,
+        outputs: outs.len(),
+    }
+}
