@@ -2,6 +2,7 @@
 //! identification) can be written once for any arm.
 
 use crate::linalg::NotPositiveDefinite;
+#[cfg(any(feature = "std", feature = "alloc"))]
 use crate::model::Model;
 use nalgebra::{SMatrix, SVector};
 
@@ -47,7 +48,9 @@ pub trait Dynamics<const N: usize, const K: usize> {
         qdd: &SVector<f64, N>,
         a: &SVector<f64, K>,
     ) -> SVector<f64, N>;
-    /// The same robot as a numeric [`Model`], for [`crate::numeric`].
+    /// The same robot as a numeric [`Model`], for [`crate::numeric`] (with `std` or
+    /// `alloc`).
+    #[cfg(any(feature = "std", feature = "alloc"))]
     fn model(params: &Self::Params) -> Model;
     /// Joint friction F_v q̇ + F_c sign(q̇) (zero where the description models none).
     fn friction(qd: &SVector<f64, N>, a: &SVector<f64, K>) -> SVector<f64, N>;

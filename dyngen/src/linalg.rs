@@ -12,8 +12,8 @@ pub struct NotPositiveDefinite {
     pub pivot: f64,
 }
 
-impl std::fmt::Display for NotPositiveDefinite {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for NotPositiveDefinite {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
             f,
             "the mass matrix is not positive definite: LDLᵀ pivot {} is {}",
@@ -23,7 +23,7 @@ impl std::fmt::Display for NotPositiveDefinite {
     }
 }
 
-impl std::error::Error for NotPositiveDefinite {}
+impl core::error::Error for NotPositiveDefinite {}
 
 /// Solves M x = b for symmetric positive-definite M by LDLᵀ (M = L D Lᵀ, L unit lower
 /// triangular), in place on copies of fixed size: d_j = M_jj − Σ_{k<j} L_jk² d_k,

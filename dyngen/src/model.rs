@@ -4,6 +4,13 @@
 //! This is what [`crate::numeric`] consumes and what generated code hands out through
 //! its `model(&params)` function, so a user can cross-check a generated model against
 //! the reference algorithms in one line.
+//!
+//! [`Model`] holds a `Vec` of links, so it needs `std` or `alloc`; the other types do
+//! not.
+
+#[cfg(any(feature = "std", feature = "alloc"))]
+use alloc::vec::Vec;
+use nalgebra::ComplexField;
 
 /// The kind of a joint: σ = 0 (revolute) or σ = 1 (prismatic).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -95,7 +102,8 @@ pub const IDENTITY: [[f64; 4]; 4] = [
     [0.0, 0.0, 0.0, 1.0],
 ];
 
-/// A serial chain of links with gravity.
+/// A serial chain of links with gravity (with `std` or `alloc`).
+#[cfg(any(feature = "std", feature = "alloc"))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     /// The links, base to tip; link i is moved by joint i.
@@ -112,6 +120,7 @@ pub struct Model {
     pub tool: [[f64; 4]; 4],
 }
 
+#[cfg(any(feature = "std", feature = "alloc"))]
 impl Default for Model {
     fn default() -> Self {
         Model {
@@ -124,6 +133,7 @@ impl Default for Model {
     }
 }
 
+#[cfg(any(feature = "std", feature = "alloc"))]
 impl Model {
     /// Number of joints N.
     pub fn dof(&self) -> usize {
@@ -131,11 +141,13 @@ impl Model {
     }
 }
 
+#[cfg(any(feature = "std", feature = "alloc"))]
 fn rot_x(alpha: f64) -> nalgebra::Matrix3<f64> {
-    let (s, c) = alpha.sin_cos();
+    let (s, c) = ComplexField::sin_cos(alpha);
     nalgebra::Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
 }
 
+#[cfg(any(feature = "std", feature = "alloc"))]
 impl Model {
     /// The same chain as a standard-DH model with the identity base and gravity in
     /// frame {0}: what the numeric algorithms work on.
@@ -318,7 +330,7 @@ pub fn compose(ts: &[Transform]) -> [[f64; 4]; 4] {
         let mut e = nalgebra::Matrix4::<f64>::identity();
         match *t {
             Transform::RotX(a) | Transform::RotY(a) | Transform::RotZ(a) => {
-                let (s, c) = a.sin_cos();
+                let (s, c) = ComplexField::sin_cos(a);
                 let (i, j) = match t {
                     Transform::RotX(_) => (1, 2),
                     Transform::RotY(_) => (2, 0),
@@ -337,5 +349,5 @@ pub fn compose(ts: &[Transform]) -> [[f64; 4]; 4] {
         }
         m *= e;
     }
-    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+    core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]))
 }

@@ -28,6 +28,8 @@
 
 use super::{check_len, forward_kinematics, rnea::rnea, NumericError};
 use crate::model::{JointKind, Model};
+use alloc::vec;
+use alloc::vec::Vec;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// A rigid body's spatial inertia about the base origin: mass, first moment of mass and

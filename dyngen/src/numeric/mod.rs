@@ -29,8 +29,11 @@ pub use crba::{mass_matrix_crba, mass_matrix_rnea_columns};
 pub use rnea::rnea;
 
 use crate::model::{Convention, JointKind, Link, Model, IDENTITY};
-use nalgebra::{DMatrix, Matrix3, Matrix4, Vector3};
-use std::fmt;
+use alloc::borrow::Cow;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::fmt;
+use nalgebra::{ComplexField, DMatrix, Matrix3, Matrix4, Vector3};
 
 /// Errors reported by the numeric algorithms.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -61,7 +64,7 @@ impl fmt::Display for NumericError {
     }
 }
 
-impl std::error::Error for NumericError {}
+impl core::error::Error for NumericError {}
 
 /// Checks that a joint-space argument has one entry per joint.
 pub(crate) fn check_len(
@@ -91,8 +94,8 @@ pub(crate) fn link_transform(link: &Link, q: f64) -> (Matrix3<f64>, Vector3<f64>
         JointKind::Revolute => (q + link.theta, link.d),
         JointKind::Prismatic => (link.theta, q + link.d),
     };
-    let (st, ct) = theta.sin_cos();
-    let (sa, ca) = link.alpha.sin_cos();
+    let (st, ct) = ComplexField::sin_cos(theta);
+    let (sa, ca) = ComplexField::sin_cos(link.alpha);
     let r = Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca);
     let p = Vector3::new(link.a * ct, link.a * st, d);
     (r, p)
@@ -105,7 +108,7 @@ pub(crate) fn origin_offset_in_link(link: &Link, q: f64) -> Vector3<f64> {
         JointKind::Revolute => link.d,
         JointKind::Prismatic => q + link.d,
     };
-    let (sa, ca) = link.alpha.sin_cos();
+    let (sa, ca) = ComplexField::sin_cos(link.alpha);
     Vector3::new(link.a, d * sa, d * ca)
 }
 
@@ -128,11 +131,11 @@ pub fn forward_kinematics(model: &Model, q: &[f64]) -> Result<Vec<Matrix4<f64>>,
 
 /// The model in the form the algorithms work on: standard DH, gravity in frame {0}
 /// (borrowed when it already is).
-pub(crate) fn standard(model: &Model) -> std::borrow::Cow<'_, Model> {
+pub(crate) fn standard(model: &Model) -> Cow<'_, Model> {
     if model.convention == Convention::Standard && model.base == IDENTITY {
-        std::borrow::Cow::Borrowed(model)
+        Cow::Borrowed(model)
     } else {
-        std::borrow::Cow::Owned(model.standard_form())
+        Cow::Owned(model.standard_form())
     }
 }
 

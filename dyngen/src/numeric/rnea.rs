@@ -33,6 +33,8 @@
 
 use super::{check_len, link_transform, origin_offset_in_link, NumericError};
 use crate::model::{JointKind, Model};
+use alloc::vec;
+use alloc::vec::Vec;
 use nalgebra::{Matrix3, Vector3};
 
 /// Recursive Newton–Euler: the joint forces τ for joint positions `q`, velocities `qd`

@@ -334,7 +334,7 @@ pub fn expr_tokens(e: &Expr) -> TokenStream {
         Expr::Pow(x, n) => {
             let x = expr_tokens(x);
             let n = *n as i32;
-            quote!(#x.powi(#n))
+            quote!(<f64 as ::dyngen::nalgebra::ComplexField>::powi(#x, #n))
         }
     }
 }
@@ -577,11 +577,11 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             }
             TailVar::Sin(e) => {
                 let e = expr_tokens(e);
-                quote!(#e.sin())
+                quote!(<f64 as ::dyngen::nalgebra::ComplexField>::sin(#e))
             }
             TailVar::Cos(e) => {
                 let e = expr_tokens(e);
-                quote!(#e.cos())
+                quote!(<f64 as ::dyngen::nalgebra::ComplexField>::cos(#e))
             }
             TailVar::Pi => quote!(::core::f64::consts::PI),
         };
@@ -1048,14 +1048,17 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #id_body
             }
-            /// The same robot as a numeric [`::dyngen::Model`], for `dyngen::numeric`.
-            pub fn model(p: &#params) -> ::dyngen::Model {
-                ::dyngen::Model {
-                    links: ::std::vec![#(#links),*],
-                    gravity: [#(#grav),*],
-                    convention: #convention,
-                    base: #base,
-                    tool: #tool,
+            // Only when dyngen has `alloc` (or `std`): `Model` holds a `Vec`.
+            ::dyngen::__with_alloc! {
+                /// The same robot as a numeric [`::dyngen::Model`], for `dyngen::numeric`.
+                pub fn model(p: &#params) -> ::dyngen::Model {
+                    ::dyngen::Model {
+                        links: ::dyngen::alloc::vec![#(#links),*],
+                        gravity: [#(#grav),*],
+                        convention: #convention,
+                        base: #base,
+                        tool: #tool,
+                    }
                 }
             }
         }
@@ -1103,7 +1106,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             fn coriolis_vector(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::coriolis_vector(q, qd, a) }
             fn gravity(q: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::gravity(q, a) }
             fn inverse_dynamics(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, qdd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::inverse_dynamics(q, qd, qdd, a) }
-            fn model(p: &#params) -> ::dyngen::Model { #model::model(p) }
+            ::dyngen::__with_alloc! { fn model(p: &#params) -> ::dyngen::Model { #model::model(p) } }
             fn friction(qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::friction(qd, a) }
             fn kinetic_energy(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> f64 { #model::kinetic_energy(q, qd, a) }
             fn potential_energy(q: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> f64 { #model::potential_energy(q, a) }
