@@ -1,6 +1,9 @@
 //! Shared checks for the integration tests: every generated model against the
 //! numeric reference (`dyngen::numeric`) and against physical properties.
 
+pub mod dual;
+pub mod interval;
+
 use dyngen::{Dynamics, JointKind, Model};
 use nalgebra::{SMatrix, SVector};
 
