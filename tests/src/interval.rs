@@ -507,7 +507,7 @@ impl ComplexField for Interval {
         }
         let mut r = self;
         for _ in 1..n {
-            r = r * self;
+            r *= self;
         }
         if n % 2 == 0 {
             let a = ComplexField::abs(self);

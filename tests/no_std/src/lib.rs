@@ -106,7 +106,9 @@ pub fn exercise_alloc() -> f64 {
 #[cfg(feature = "link-check")]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
-    loop {}
+    loop {
+        core::hint::spin_loop();
+    }
 }
 
 /// For the link check with `alloc`: an allocator that never allocates (nothing here is
