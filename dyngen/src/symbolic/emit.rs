@@ -847,21 +847,23 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     let grav: Vec<TokenStream> = d.spec.gravity.iter().map(expr_tokens).collect();
 
     let nn = n * n;
-    let m_text: Vec<String> = d.mass.iter().map(|p| linear_text(d, p)).collect();
+    // The formulas for people: collected by a_k, angle sums folded (`readable`).
+    use super::readable;
+    let m_text: Vec<String> = d.mass.iter().map(|p| readable::text(d, p)).collect();
     let c_text: Vec<String> = d
         .coriolis_vector
         .iter()
-        .map(|p| linear_text(d, p))
+        .map(|p| readable::text(d, p))
         .collect();
-    let g_text: Vec<String> = d.gravity.iter().map(|p| linear_text(d, p)).collect();
+    let g_text: Vec<String> = d.gravity.iter().map(|p| readable::text(d, p)).collect();
     let k_dyn = d.k_dynamics;
-    let m_latex: Vec<String> = d.mass.iter().map(|p| linear_latex(d, p)).collect();
+    let m_latex: Vec<String> = d.mass.iter().map(|p| readable::latex(d, p)).collect();
     let c_latex: Vec<String> = d
         .coriolis_vector
         .iter()
-        .map(|p| linear_latex(d, p))
+        .map(|p| readable::latex(d, p))
         .collect();
-    let g_latex: Vec<String> = d.gravity.iter().map(|p| linear_latex(d, p)).collect();
+    let g_latex: Vec<String> = d.gravity.iter().map(|p| readable::latex(d, p)).collect();
     let coeff_latex: Vec<String> = d
         .coefficients
         .iter()
@@ -933,7 +935,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         s
     };
     let m_doc = format!(
-        "The joint-space inertia matrix M(q) = ∂²T/∂q̇², with s_i = sin q_i, c_i = cos q_i:\n\n{}",
+        "The joint-space inertia matrix M(q) = ∂²T/∂q̇²:\n\n{}",
         doc_list("M", &m_text, n)
     );
     let c_doc = format!(
@@ -1010,9 +1012,10 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub const OPERATION_COUNTS: [(&'static str, usize, usize, usize, usize); 5] = [#(#op_rows),*];
             /// Number of `sin_cos` evaluations (one per revolute joint).
             pub const SIN_COS_CALLS: usize = #sincos;
-            /// M(q) entry by entry (row-major), in the a_k and s_i = sin q_i, c_i = cos q_i.
+            /// M(q) entry by entry (row-major), in the a_k and sin/cos of the joint angles
+            /// (angle sums folded where that is shorter: `cos(q1+q2)`).
             pub const MASS_MATRIX_FORMULAS: [&'static str; #nn] = [#(#m_text),*];
-            /// c(q, q̇) = C(q, q̇) q̇ entry by entry, in the a_k, s_i, c_i and q̇_i (`qd`).
+            /// c(q, q̇) = C(q, q̇) q̇ entry by entry, in the a_k, the joint angles and q̇_i (`qd`).
             pub const CORIOLIS_VECTOR_FORMULAS: [&'static str; #n] = [#(#c_text),*];
             /// g(q) entry by entry.
             pub const GRAVITY_FORMULAS: [&'static str; #n] = [#(#g_text),*];

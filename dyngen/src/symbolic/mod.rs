@@ -5,13 +5,14 @@
 //! Steps, one module each: [`setup`] (variables, exact angles) → [`kinematics`]
 //! (moving frames) → [`lagrange`] (T, U, M, g, Christoffel C) with [`ring`]'s
 //! trigonometric reduction after every product → [`regroup`] (dynamic coefficients)
-//! → [`emit`] (straight-line Rust). All Symbolica work runs inside
+//! → [`emit`] (straight-line Rust; [`readable`] writes the formulas for people). All Symbolica work runs inside
 //! [`session::with_symbolica`].
 
 pub mod emit;
 pub mod kinematics;
 pub mod lagrange;
 pub mod optimize;
+pub mod readable;
 pub mod regroup;
 pub mod ring;
 pub mod session;

@@ -1,0 +1,288 @@
+//! The `dyngen` binary on the example descriptions: the printed report, errors with
+//! line and column, and the standalone `.rs` file built and run in a crate of its own
+//! (which depends on the dyngen runtime only) against `dyngen::numeric`.
+
+#[path = "../../tests/fixtures/harness.rs"]
+mod harness;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name)
+}
+
+fn dyngen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dyngen"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn prints_the_planar2r_report() {
+    let f = example("planar2r.dyn");
+    let o = dyngen(&[f.to_str().unwrap()]);
+    let out = stdout(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // (Symbolica's licence banner comes first, on standard output: left as it is.)
+    assert!(
+        out.contains("\nPlanar2R: N = 2 joints (RR), K = 5 dynamic coefficients"),
+        "{out}"
+    );
+    for line in [
+        "  a2 = ",
+        "  M11 = a1 + 2*a2*cos(q2)\n",
+        "  M12 = a2*cos(q2) + a3\n",
+        "  M22 = a3\n",
+        "  c1 = -a2*sin(q2)*(2*qd1*qd2 + qd2^2)\n",
+        "  c2 = a2*sin(q2)*qd1^2\n",
+        "  g1 = a4*cos(q1) + a5*cos(q1+q2)\n",
+        "  g2 = a5*cos(q1+q2)\n",
+        "  C11 = ",
+        "mass_matrix: ",
+        "inverse_dynamics: ",
+    ] {
+        assert!(out.contains(line), "missing `{line}` in\n{out}");
+    }
+    // a2 = m2 l1 d2, in some order of the factors.
+    let a2 = out.lines().find(|l| l.starts_with("  a2 = ")).unwrap();
+    let mut f: Vec<&str> = a2["  a2 = ".len()..].split('*').collect();
+    f.sort();
+    assert_eq!(f, ["d2", "l1", "m2"], "{a2}");
+
+    let o = dyngen(&[f_str(&f_path()), "--format", "latex", "--show", "M,g"]);
+    let tex = stdout(&o);
+    assert!(o.status.success());
+    assert!(
+        tex.contains("\\begin{align*}")
+            && tex.contains("M_{11} &= a_{1} + 2\\,a_{2}\\,\\cos q_{2}"),
+        "{tex}"
+    );
+    assert!(tex.contains("g_{2} &= a_{5}\\,\\cos(q_{1}+q_{2})"), "{tex}");
+    assert!(!tex.contains("C_{11}"), "--show M,g printed C:\n{tex}");
+
+    let o = dyngen(&[
+        f_str(&f_path()),
+        "--format",
+        "markdown",
+        "--show",
+        "coefficients,counts",
+    ]);
+    let md = stdout(&o);
+    assert!(
+        md.contains("\n# Planar2R\n") && md.contains("| $a_{5}$ |"),
+        "{md}"
+    );
+    assert!(md.contains("| `gravity` |"), "{md}");
+
+    let o = dyngen(&[f_str(&f_path()), "--entry", "g1", "--entry", "M12"]);
+    let out = stdout(&o);
+    assert!(
+        out.ends_with("\ng1 = a4*cos(q1) + a5*cos(q1+q2)\nM12 = a2*cos(q2) + a3\n"),
+        "{out}"
+    );
+    // --output: the report goes to the file (the banner stays on standard output).
+    let dir = harness::fixture_dir("cli-output");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("g.tex");
+    let o = dyngen(&[
+        f_str(&f_path()),
+        "--format",
+        "latex",
+        "--entry",
+        "g2",
+        "-o",
+        f_str(&file),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "g_{2} = a_{5}\\,\\cos(q_{1}+q_{2})\n"
+    );
+    let o = dyngen(&[f_str(&f_path()), "--entry", "M31"]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("out of range"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+fn f_path() -> PathBuf {
+    example("planar2r.dyn")
+}
+
+fn f_str(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn a_malformed_file_gives_line_and_column() {
+    let f = example("bad.dyn");
+    let o = dyngen(&[f_str(&f)]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // Line 5 is `        helical { ... }`: the kind starts at column 9.
+    let want = format!("error: {}:5:9: unknown joint kind `helical`", f.display());
+    assert!(err.starts_with(&want), "{err}");
+    assert!(
+        err.contains("5 |         helical {") && err.contains("  |         ^^^^^^^"),
+        "{err}"
+    );
+
+    // A mistake the validator finds (not the parser): the description of the macro's
+    // compile-fail case tests/ui/mass_negative.rs gives the same message as its
+    // compile error (tests/ui/mass_negative.stderr), at the same token.
+    let ui = harness::workspace().join("tests/ui");
+    let case = std::fs::read_to_string(ui.join("mass_negative.rs")).unwrap();
+    let (head, body) = case.split_once("dynamics! {").unwrap();
+    let body = &body[..body.rfind("fn main").unwrap()];
+    let body = &body[..body.rfind('}').unwrap()];
+    let dir = std::env::temp_dir().join(format!("dyngen-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("mass_negative.dyn");
+    // Keep the lines where they are: the macro's body starts on the line of `dynamics! {`.
+    let pad = " ".repeat(head.lines().last().unwrap_or("").len() + "dynamics! {".len());
+    std::fs::write(
+        &p,
+        format!("{}{pad}{body}", "\n".repeat(head.matches('\n').count())),
+    )
+    .unwrap();
+    let o = dyngen(&[f_str(&p)]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let stderr_ui = std::fs::read_to_string(ui.join("mass_negative.stderr")).unwrap();
+    let message = stderr_ui
+        .lines()
+        .next()
+        .unwrap()
+        .trim_start_matches("error: ");
+    let place = stderr_ui
+        .lines()
+        .nth(1)
+        .unwrap()
+        .rsplit(".rs:")
+        .next()
+        .unwrap();
+    assert!(
+        err.starts_with(&format!("error: {}:{place}: {message}", p.display())),
+        "CLI: {err}\nmacro: {stderr_ui}"
+    );
+    // Unreadable file, bad usage: errors, no panic.
+    let o = dyngen(&["/nonexistent/x.dyn"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).starts_with("error: cannot read `/nonexistent/x.dyn`"));
+    let o = dyngen(&[f_str(&f_path()), "--format", "pdf"]);
+    assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The standalone file for the 2R arm, in a crate that depends on the dyngen runtime
+/// only: built, run, and its M, c, g, τ and regressor checked against
+/// `dyngen::numeric` at random states (and its text constants against the CLI's).
+#[test]
+fn the_standalone_file_builds_without_symbolica_and_agrees() {
+    let dir = harness::fixture_dir("cli-standalone");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    let out = dir.join("src/planar2r.rs");
+    let o = dyngen(&[f_str(&f_path()), "--emit-rs", f_str(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !stdout(&o).contains("M11 ="),
+        "--emit-rs alone prints no report: {}",
+        stdout(&o)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.starts_with("// Generated by `dyngen`"),
+        "{}",
+        &text[..200]
+    );
+    assert!(
+        !text.to_lowercase().contains("symbolica::"),
+        "the file uses Symbolica"
+    );
+    let main = r#"
+mod planar2r;
+use dyngen::nalgebra::{Vector2, SVector};
+use planar2r::{Planar2R, Planar2RParams};
+
+fn main() {
+    let p = Planar2RParams { l1: 0.7, l2: 0.5, d1: 0.3, d2: 0.2, m1: 3.0, m2: 2.0,
+        Ixx1: 0.02, Iyy1: 0.09, Izz1: 0.1, Ixx2: 0.01, Iyy2: 0.045, Izz2: 0.05, g0: 9.81 };
+    let a: SVector<f64, 5> = Planar2R::coefficients(&p);
+    let model = Planar2R::model(&p);
+    let mut seed = 12345u64;
+    let mut rnd = move || {
+        seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
+    };
+    let mut worst = 0.0f64;
+    for _ in 0..200 {
+        let q = Vector2::new(rnd(), rnd());
+        let qd = Vector2::new(rnd(), rnd());
+        let qdd = Vector2::new(rnd(), rnd());
+        let tau = Planar2R::inverse_dynamics(&q, &qd, &qdd, &a);
+        let tau_ref = dyngen::numeric::inverse_dynamics(&model, q.as_slice(), qd.as_slice(), qdd.as_slice()).unwrap();
+        let m = Planar2R::mass_matrix(&q, &a);
+        let m_ref = dyngen::numeric::mass_matrix(&model, q.as_slice()).unwrap();
+        let y = Planar2R::regressor(&q, &qd, &qdd) * a;
+        let scale = tau_ref.iter().fold(1e-300f64, |s, x| s.max(x.abs()));
+        for i in 0..2 {
+            worst = worst.max((tau[i] - tau_ref[i]).abs() / scale);
+            worst = worst.max((y[i] - tau_ref[i]).abs() / scale);
+            for j in 0..2 {
+                worst = worst.max((m[(i, j)] - m_ref[(i, j)]).abs() / m_ref[(0, 0)].abs());
+            }
+        }
+    }
+    println!("worst {worst:e}");
+    println!("M11 {}", Planar2R::MASS_MATRIX_FORMULAS[0]);
+    println!("g1 {}", Planar2R::GRAVITY_FORMULAS[0]);
+}
+"#;
+    harness::write_crate(
+        "cli-standalone",
+        "[package]\nname = \"cli-standalone\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n[dependencies]\ndyngen = { path = \"{workspace}/dyngen\" }\n",
+        &[("src/main.rs", main.to_string())],
+    );
+    // The crate's dependency tree: the runtime, no Symbolica.
+    let tree = harness::cargo(&dir)
+        .args(["tree", "-e", "normal"])
+        .output()
+        .unwrap();
+    assert!(tree.status.success(), "{}", stderr(&tree));
+    let tree = stdout(&tree);
+    assert!(
+        tree.contains("dyngen v") && !tree.contains("symbolica"),
+        "{tree}"
+    );
+    let run = harness::cargo(&dir)
+        .args(["run", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", stderr(&run));
+    let printed = stdout(&run);
+    let worst: f64 = printed
+        .lines()
+        .find_map(|l| l.strip_prefix("worst "))
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("{printed}"));
+    assert!(worst < 1e-12, "standalone vs numeric: {worst:e}");
+    assert!(printed.contains("M11 a1 + 2*a2*cos(q2)\n"), "{printed}");
+    assert!(
+        printed.contains("g1 a4*cos(q1) + a5*cos(q1+q2)\n"),
+        "{printed}"
+    );
+}

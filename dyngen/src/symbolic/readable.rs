@@ -1,0 +1,735 @@
+//! Readable formulas: an entry of M, C, c or g (a polynomial in s_i = sin q_i,
+//! c_i = cos q_i, prismatic q_i, q̇_i and the a_k) written the way a textbook writes
+//! it — collected by a_k, with angle sums folded where that shortens the term
+//! (cos(q1+q2) rather than c1 c2 − s1 s2), exact rational coefficients, and a fixed
+//! order, as plain text or LaTeX.
+//!
+//! Method: the terms of an entry are grouped by their a_k and by their monomial in the
+//! non-trigonometric variables (q̇, q̈, prismatic q, sign q̇). Each group's trigonometric
+//! polynomial is also rewritten in harmonic form by product to sum (cos x =
+//! (e^{ix} + e^{−ix})/2, sin x = (e^{ix} − e^{−ix})/(2i), collected by integer
+//! frequency vectors n into cos(n·q) and sin(n·q)); the form with fewer terms is kept
+//! (the product form on a tie). Then the terms are collected again by their
+//! trigonometric factor. Plain data only: no Symbolica.
+
+use super::spec::Ratio;
+use super::{Derivation, PolyData};
+use std::collections::BTreeMap;
+
+/// A trigonometric factor of a term.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Factor {
+    /// No trigonometric factor.
+    One,
+    /// cos(n·q) or sin(n·q), n normalised so that its first nonzero entry is positive.
+    Harmonic {
+        /// The integer frequency vector n (one entry per joint).
+        freq: Vec<i32>,
+        /// sin rather than cos.
+        sin: bool,
+    },
+    /// A product of powers of sines and cosines of single joint angles:
+    /// (joint, sin rather than cos, power), increasing joint.
+    Product(Vec<(usize, bool, u16)>),
+}
+
+/// A monomial in the non-trigonometric variables: (stage-2 variable, power).
+pub type Rest = Vec<(usize, u16)>;
+
+/// One a_k group of an entry: `a_k · Σ factor · Σ coeff · rest`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    /// The stage-2 variable of a_k; `None` for terms without a coefficient.
+    pub coefficient: Option<usize>,
+    /// A monomial in prismatic joint positions common to every term, written once
+    /// after a_k (`2*a6*q3*(...)`).
+    pub common: Rest,
+    /// (trigonometric factor, its polynomial in the other variables), in order.
+    pub parts: Vec<(Factor, Vec<(Ratio, Rest)>)>,
+}
+
+/// An entry in readable form: Σ over groups, in increasing k.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Readable {
+    /// The groups.
+    pub groups: Vec<Group>,
+}
+
+/// A Gaussian rational re + i·im.
+#[derive(Clone, Copy, Debug)]
+struct Complex {
+    re: Ratio,
+    im: Ratio,
+}
+
+impl Complex {
+    fn mul(self, o: Complex) -> Option<Complex> {
+        let re = self
+            .re
+            .checked_mul(o.re)?
+            .checked_add(self.im.checked_mul(o.im)?.checked_mul(Ratio::int(-1))?)?;
+        let im = self
+            .re
+            .checked_mul(o.im)?
+            .checked_add(self.im.checked_mul(o.re)?)?;
+        Some(Complex { re, im })
+    }
+    fn add(self, o: Complex) -> Option<Complex> {
+        Some(Complex {
+            re: self.re.checked_add(o.re)?,
+            im: self.im.checked_add(o.im)?,
+        })
+    }
+}
+
+fn half(num: i128) -> Ratio {
+    Ratio { num, den: 2 }
+}
+
+/// The product-form factor of a monomial in s_i, c_i (variables below 2n).
+fn product_factor(n: usize, vars: &[(usize, u16)]) -> Factor {
+    if vars.is_empty() {
+        return Factor::One;
+    }
+    if vars.len() == 1 && vars[0].1 == 1 {
+        let (v, _) = vars[0];
+        let mut freq = vec![0; n];
+        freq[v % n] = 1;
+        return Factor::Harmonic { freq, sin: v < n };
+    }
+    let mut f: Vec<(usize, bool, u16)> = vars.iter().map(|&(v, e)| (v % n, v < n, e)).collect();
+    f.sort();
+    Factor::Product(f)
+}
+
+/// Rewrites joint `j`'s part of a trigonometric polynomial from the reduced form
+/// (sin q_j to degree at most one) to the one with cos q_j to degree at most one:
+/// c_j^b = c_j^{b mod 2} (1 − s_j²)^{⌊b/2⌋}. `None` on overflow.
+fn cosine_reduced(
+    n: usize,
+    poly: &BTreeMap<Vec<(usize, u16)>, Ratio>,
+    j: usize,
+) -> Option<BTreeMap<Vec<(usize, u16)>, Ratio>> {
+    let mut out: BTreeMap<Vec<(usize, u16)>, Ratio> = BTreeMap::new();
+    for (mono, coeff) in poly {
+        let b = mono
+            .iter()
+            .find(|(v, _)| *v == n + j)
+            .map_or(0, |(_, e)| *e);
+        let a = mono.iter().find(|(v, _)| *v == j).map_or(0, |(_, e)| *e);
+        let others: Vec<(usize, u16)> = mono
+            .iter()
+            .copied()
+            .filter(|(v, _)| *v != j && *v != n + j)
+            .collect();
+        let m = b / 2;
+        let mut binom: i128 = 1;
+        for k in 0..=m {
+            let mut vars = others.clone();
+            let s_pow = a + 2 * k;
+            if s_pow > 0 {
+                vars.push((j, s_pow));
+            }
+            if b % 2 == 1 {
+                vars.push((n + j, 1));
+            }
+            vars.sort();
+            let sign = if k % 2 == 0 { 1 } else { -1 };
+            let c = coeff.checked_mul(Ratio::int(sign * binom))?;
+            let slot = out.entry(vars).or_insert(Ratio::ZERO);
+            *slot = slot.checked_add(c)?;
+            binom = binom.checked_mul(i128::from(m - k))? / i128::from(k + 1);
+        }
+    }
+    out.retain(|_, c| *c != Ratio::ZERO);
+    Some(out)
+}
+
+/// The harmonic form of a trigonometric polynomial (monomial in s_i, c_i → coefficient);
+/// `None` if a coefficient overflows.
+fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(Factor, Ratio)>> {
+    let mut total: BTreeMap<Vec<i32>, Complex> = BTreeMap::new();
+    for (mono, coeff) in poly {
+        let mut acc: BTreeMap<Vec<i32>, Complex> = BTreeMap::new();
+        acc.insert(
+            vec![0; n],
+            Complex {
+                re: *coeff,
+                im: Ratio::ZERO,
+            },
+        );
+        for &(v, e) in mono {
+            let j = v % n;
+            // cos: ½ e^{+i} + ½ e^{−i}; sin: −i/2 e^{+i} + i/2 e^{−i}.
+            let (plus, minus) = if v < n {
+                (
+                    Complex {
+                        re: Ratio::ZERO,
+                        im: half(-1),
+                    },
+                    Complex {
+                        re: Ratio::ZERO,
+                        im: half(1),
+                    },
+                )
+            } else {
+                let h = Complex {
+                    re: half(1),
+                    im: Ratio::ZERO,
+                };
+                (h, h)
+            };
+            for _ in 0..e {
+                let mut next: BTreeMap<Vec<i32>, Complex> = BTreeMap::new();
+                for (f, c) in &acc {
+                    for (step, w) in [(1, plus), (-1, minus)] {
+                        let mut g = f.clone();
+                        g[j] += step;
+                        let t = c.mul(w)?;
+                        let slot = next.entry(g).or_insert(Complex {
+                            re: Ratio::ZERO,
+                            im: Ratio::ZERO,
+                        });
+                        *slot = slot.add(t)?;
+                    }
+                }
+                acc = next;
+            }
+        }
+        for (f, c) in acc {
+            let slot = total.entry(f).or_insert(Complex {
+                re: Ratio::ZERO,
+                im: Ratio::ZERO,
+            });
+            *slot = slot.add(c)?;
+        }
+    }
+    // A e^{i n·q} + conj(A) e^{−i n·q} = 2 Re A cos(n·q) − 2 Im A sin(n·q).
+    let mut out = Vec::new();
+    for (f, c) in &total {
+        let first = f.iter().find(|x| **x != 0);
+        match first {
+            None => {
+                if c.re != Ratio::ZERO {
+                    out.push((Factor::One, c.re));
+                }
+            }
+            Some(x) if *x > 0 => {
+                let cos = c.re.checked_mul(Ratio::int(2))?;
+                let sin = c.im.checked_mul(Ratio::int(-2))?;
+                if cos != Ratio::ZERO {
+                    out.push((
+                        Factor::Harmonic {
+                            freq: f.clone(),
+                            sin: false,
+                        },
+                        cos,
+                    ));
+                }
+                if sin != Ratio::ZERO {
+                    out.push((
+                        Factor::Harmonic {
+                            freq: f.clone(),
+                            sin: true,
+                        },
+                        sin,
+                    ));
+                }
+            }
+            Some(_) => {}
+        }
+    }
+    Some(out)
+}
+
+/// Order of factors: constant first, then by order (Σ|n_i| or total degree), earlier
+/// joints first, cos before sin, harmonics before products.
+fn factor_key(f: &Factor) -> (u32, u8, Vec<i64>, u8) {
+    match f {
+        Factor::One => (0, 0, Vec::new(), 0),
+        Factor::Harmonic { freq, sin } => (
+            freq.iter().map(|x| x.unsigned_abs()).sum(),
+            1,
+            freq.iter().map(|x| -i64::from(*x)).collect(),
+            u8::from(*sin),
+        ),
+        Factor::Product(p) => (
+            p.iter().map(|(_, _, e)| u32::from(*e)).sum(),
+            2,
+            p.iter()
+                .flat_map(|(j, s, e)| [*j as i64, i64::from(*s), -i64::from(*e)])
+                .collect(),
+            0,
+        ),
+    }
+}
+
+/// Order of monomials in the other variables: higher degree first, then by variable.
+fn rest_key(r: &Rest) -> (std::cmp::Reverse<u32>, Rest) {
+    (
+        std::cmp::Reverse(r.iter().map(|(_, e)| u32::from(*e)).sum()),
+        r.clone(),
+    )
+}
+
+/// The readable form of an entry that is linear in the coefficients.
+pub fn readable(d: &Derivation, p: &PolyData) -> Readable {
+    let n = d.n();
+    let a_start = d.a_start();
+    // (a_k, rest) → trigonometric polynomial.
+    type TrigPoly = BTreeMap<Vec<(usize, u16)>, Ratio>;
+    let mut by_group: BTreeMap<(Option<usize>, Rest), TrigPoly> = BTreeMap::new();
+    for t in &p.terms {
+        let a: Vec<(usize, u16)> = t
+            .vars
+            .iter()
+            .copied()
+            .filter(|(v, _)| *v >= a_start)
+            .collect();
+        let (key, a_rest) = match a.as_slice() {
+            [(v, 1)] => (Some(*v), Vec::new()),
+            _ => (None, a),
+        };
+        let trig: Vec<(usize, u16)> = t.vars.iter().copied().filter(|(v, _)| *v < 2 * n).collect();
+        let mut rest: Rest = t
+            .vars
+            .iter()
+            .copied()
+            .filter(|(v, _)| *v >= 2 * n && *v < a_start)
+            .collect();
+        rest.extend(a_rest);
+        let poly = by_group.entry((key, rest)).or_default();
+        let slot = poly.entry(trig).or_insert(Ratio::ZERO);
+        *slot = slot.checked_add(t.coeff).unwrap_or(*slot);
+    }
+    // Choose the shorter form per group, then collect by (a_k, factor).
+    let mut collected: BTreeMap<Option<usize>, BTreeMap<Factor, BTreeMap<Rest, Ratio>>> =
+        BTreeMap::new();
+    for ((key, rest), poly) in &by_group {
+        // The product form, with cos² q_j written as 1 − sin² q_j where that has
+        // fewer terms (sin²q₂ q₃ rather than q₃ − cos²q₂ q₃), joint by joint.
+        let mut reduced = poly.clone();
+        reduced.retain(|_, c| *c != Ratio::ZERO);
+        for j in 0..n {
+            if let Some(c) = cosine_reduced(n, &reduced, j) {
+                if c.len() < reduced.len() {
+                    reduced = c;
+                }
+            }
+        }
+        let product: Vec<(Factor, Ratio)> = reduced
+            .iter()
+            .filter(|(_, c)| **c != Ratio::ZERO)
+            .map(|(m, c)| (product_factor(n, m), *c))
+            .collect();
+        let chosen = match harmonic(n, poly) {
+            Some(h) if h.len() < product.len() => h,
+            _ => product,
+        };
+        let target = collected.entry(*key).or_default();
+        for (f, c) in chosen {
+            let slot = target
+                .entry(f)
+                .or_default()
+                .entry(rest.clone())
+                .or_insert(Ratio::ZERO);
+            *slot = slot.checked_add(c).unwrap_or(*slot);
+        }
+    }
+    let mut groups = Vec::new();
+    // a_k in increasing k; terms without a coefficient last.
+    let mut keys: Vec<Option<usize>> = collected.keys().copied().collect();
+    keys.sort_by_key(|k| k.unwrap_or(usize::MAX));
+    for key in keys {
+        let mut parts: Vec<(Factor, Vec<(Ratio, Rest)>)> = collected[&key]
+            .iter()
+            .map(|(f, rs)| {
+                let mut terms: Vec<(Ratio, Rest)> = rs
+                    .iter()
+                    .filter(|(_, c)| **c != Ratio::ZERO)
+                    .map(|(r, c)| (*c, r.clone()))
+                    .collect();
+                terms.sort_by_key(|(_, r)| rest_key(r));
+                (f.clone(), terms)
+            })
+            .filter(|(_, t)| !t.is_empty())
+            .collect();
+        parts.sort_by_key(|(f, _)| factor_key(f));
+        if parts.is_empty() {
+            continue;
+        }
+        // Prismatic positions common to every term of a sum are written once.
+        let mut common: Rest = Vec::new();
+        let terms = parts.iter().map(|(_, t)| t.len()).sum::<usize>();
+        if terms > 1 {
+            let first = &parts[0].1[0].1;
+            for &(v, _) in first.iter().filter(|(v, _)| *v >= 2 * n && *v < 3 * n) {
+                let e = parts
+                    .iter()
+                    .flat_map(|(_, t)| t.iter())
+                    .map(|(_, r)| r.iter().find(|(w, _)| *w == v).map_or(0, |(_, e)| *e))
+                    .min()
+                    .unwrap_or(0);
+                if e > 0 {
+                    common.push((v, e));
+                }
+            }
+            if !common.is_empty() {
+                for (_, t) in &mut parts {
+                    for (_, r) in t.iter_mut() {
+                        for (v, e) in r.iter_mut() {
+                            if let Some((_, ce)) = common.iter().find(|(w, _)| w == v) {
+                                *e -= ce;
+                            }
+                        }
+                        r.retain(|(_, e)| *e > 0);
+                    }
+                    t.sort_by_key(|(_, r)| rest_key(r));
+                }
+            }
+        }
+        groups.push(Group {
+            coefficient: key,
+            common,
+            parts,
+        });
+    }
+    Readable { groups }
+}
+
+/// Plain text or LaTeX.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// `2*a2*cos(q2)`, `a5*cos(q1+q2)`, `qd1^2`.
+    Text,
+    /// `2\,a_{2}\,\cos q_{2}`, `a_{5}\,\cos(q_{1}+q_{2})`, `\dot q_{1}^{2}`.
+    Latex,
+}
+
+fn gcd(a: i128, b: i128) -> i128 {
+    let (mut a, mut b) = (a.abs(), b.abs());
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+/// The positive rational content of some coefficients, with the sign of the first.
+fn content(cs: &[Ratio]) -> Ratio {
+    let mut num = 0;
+    let mut den = 1i128;
+    for c in cs {
+        num = gcd(num, c.num);
+        den = match den.checked_mul(c.den / gcd(den, c.den)) {
+            Some(x) => x,
+            None => return Ratio::ONE,
+        };
+    }
+    let sign = if cs.first().is_some_and(|c| c.num < 0) {
+        -1
+    } else {
+        1
+    };
+    Ratio::new(sign * num.max(1), den).unwrap_or(Ratio::ONE)
+}
+
+fn divide(c: Ratio, by: Ratio) -> Ratio {
+    Ratio::new(by.den, by.num)
+        .and_then(|inv| c.checked_mul(inv))
+        .unwrap_or(c)
+}
+
+struct Printer<'a> {
+    d: &'a Derivation,
+    style: Style,
+    /// How a_k is written (default: its name).
+    coefficient: Option<&'a dyn Fn(usize) -> String>,
+}
+
+impl Printer<'_> {
+    fn mul(&self) -> &'static str {
+        match self.style {
+            Style::Text => "*",
+            Style::Latex => "\\,",
+        }
+    }
+
+    fn var(&self, v: usize, e: u16) -> String {
+        let name = self.d.var_name(v);
+        match (self.style, e) {
+            (Style::Text, 1) => name,
+            (Style::Text, _) => format!("{name}^{e}"),
+            (Style::Latex, 1) => super::emit::latexify(&name),
+            (Style::Latex, _) => format!("{}^{{{e}}}", super::emit::latexify(&name)),
+        }
+    }
+
+    fn number(&self, r: Ratio) -> String {
+        match self.style {
+            Style::Latex if r.den != 1 => format!("\\frac{{{}}}{{{}}}", r.num, r.den),
+            _ => r.to_string(),
+        }
+    }
+
+    fn angle(&self, freq: &[i32]) -> (String, bool) {
+        let mut s = String::new();
+        let mut parts = 0;
+        for (j, &k) in freq.iter().enumerate() {
+            if k == 0 {
+                continue;
+            }
+            let q = match self.style {
+                Style::Text => format!("q{}", j + 1),
+                Style::Latex => format!("q_{{{}}}", j + 1),
+            };
+            if parts > 0 {
+                s.push(if k < 0 { '-' } else { '+' });
+            } else if k < 0 {
+                s.push('-');
+            }
+            if k.abs() != 1 {
+                s.push_str(&k.abs().to_string());
+                s.push_str(match self.style {
+                    Style::Text => "*",
+                    Style::Latex => " ",
+                });
+            }
+            s.push_str(&q);
+            parts += 1;
+        }
+        let simple = parts == 1 && freq.iter().all(|k| k.abs() <= 1);
+        (s, simple)
+    }
+
+    fn factor(&self, f: &Factor) -> Option<String> {
+        match f {
+            Factor::One => None,
+            Factor::Harmonic { freq, sin } => {
+                let (angle, simple) = self.angle(freq);
+                let fun = if *sin { "sin" } else { "cos" };
+                Some(match (self.style, simple) {
+                    (Style::Text, _) => format!("{fun}({angle})"),
+                    (Style::Latex, true) => format!("\\{fun} {angle}"),
+                    (Style::Latex, false) => format!("\\{fun}({angle})"),
+                })
+            }
+            Factor::Product(p) => {
+                let parts: Vec<String> = p
+                    .iter()
+                    .map(|(j, sin, e)| {
+                        let fun = if *sin { "sin" } else { "cos" };
+                        match (self.style, e) {
+                            (Style::Text, 1) => format!("{fun}(q{})", j + 1),
+                            (Style::Text, _) => format!("{fun}(q{})^{e}", j + 1),
+                            (Style::Latex, 1) => format!("\\{fun} q_{{{}}}", j + 1),
+                            (Style::Latex, _) => format!("\\{fun}^{{{e}}} q_{{{}}}", j + 1),
+                        }
+                    })
+                    .collect();
+                Some(parts.join(self.mul()))
+            }
+        }
+    }
+
+    fn rest(&self, r: &Rest) -> Option<String> {
+        if r.is_empty() {
+            return None;
+        }
+        Some(
+            r.iter()
+                .map(|(v, e)| self.var(*v, *e))
+                .collect::<Vec<_>>()
+                .join(self.mul()),
+        )
+    }
+
+    fn paren(&self, s: &str) -> String {
+        match self.style {
+            Style::Text => format!("({s})"),
+            Style::Latex => format!("\\left({s}\\right)"),
+        }
+    }
+
+    /// A product of a (positive) number and factors; "1" when empty.
+    fn product(&self, mag: Ratio, factors: Vec<String>) -> String {
+        let mut f = Vec::new();
+        if mag != Ratio::ONE || factors.is_empty() {
+            f.push(self.number(mag));
+        }
+        f.extend(factors);
+        f.join(self.mul())
+    }
+
+    /// Σ signed pieces.
+    fn sum(&self, pieces: &[(bool, String)]) -> String {
+        let mut s = String::new();
+        for (i, (neg, body)) in pieces.iter().enumerate() {
+            match (i, neg) {
+                (0, false) => {}
+                (0, true) => s.push('-'),
+                (_, false) => s.push_str(" + "),
+                (_, true) => s.push_str(" - "),
+            }
+            s.push_str(body);
+        }
+        s
+    }
+
+    /// Σ coeff · rest, with `lead` (the trigonometric factor) in front of each term.
+    /// Returns (negative, body); the body has no leading sign.
+    fn part(
+        &self,
+        scale: Ratio,
+        lead: Vec<String>,
+        trig: Option<String>,
+        terms: &[(Ratio, Rest)],
+    ) -> (bool, String) {
+        let coeffs: Vec<Ratio> = terms.iter().map(|(c, _)| divide(*c, scale)).collect();
+        if terms.len() == 1 {
+            let c = coeffs[0];
+            let mut f = lead;
+            match self.style {
+                // Text reads like the textbook: a₂ sin q₂ q̇₁²; LaTeX puts the angle
+                // functions last so that `\sin q_2 \dot q_1` cannot be misread.
+                Style::Text => {
+                    f.extend(trig);
+                    f.extend(self.rest(&terms[0].1));
+                }
+                Style::Latex => {
+                    f.extend(self.rest(&terms[0].1));
+                    f.extend(trig);
+                }
+            }
+            return (
+                c.num < 0,
+                self.product(
+                    Ratio {
+                        num: c.num.abs(),
+                        den: c.den,
+                    },
+                    f,
+                ),
+            );
+        }
+        let k = content(&coeffs);
+        let inner: Vec<(bool, String)> = terms
+            .iter()
+            .zip(&coeffs)
+            .map(|((_, r), c)| {
+                let c = divide(*c, k);
+                let f: Vec<String> = self.rest(r).into_iter().collect();
+                (
+                    c.num < 0,
+                    self.product(
+                        Ratio {
+                            num: c.num.abs(),
+                            den: c.den,
+                        },
+                        f,
+                    ),
+                )
+            })
+            .collect();
+        let mut f = lead;
+        f.extend(trig);
+        f.push(self.paren(&self.sum(&inner)));
+        (
+            k.num < 0,
+            self.product(
+                Ratio {
+                    num: k.num.abs(),
+                    den: k.den,
+                },
+                f,
+            ),
+        )
+    }
+
+    fn group(&self, g: &Group) -> (bool, String) {
+        let mut lead: Vec<String> = g
+            .coefficient
+            .iter()
+            .map(|v| match self.coefficient {
+                Some(f) => f(*v - self.d.a_start()),
+                None => self.var(*v, 1),
+            })
+            .collect();
+        lead.extend(g.common.iter().map(|(v, e)| self.var(*v, *e)));
+        if g.parts.len() == 1 {
+            let (f, terms) = &g.parts[0];
+            return self.part(Ratio::ONE, lead, self.factor(f), terms);
+        }
+        let all: Vec<Ratio> = g
+            .parts
+            .iter()
+            .flat_map(|(_, t)| t.iter().map(|(c, _)| *c))
+            .collect();
+        let k = content(&all);
+        let inner: Vec<(bool, String)> = g
+            .parts
+            .iter()
+            .map(|(f, terms)| self.part(k, Vec::new(), self.factor(f), terms))
+            .collect();
+        let body = self.sum(&inner);
+        if lead.is_empty() && k == Ratio::ONE {
+            return (false, body);
+        }
+        let mut f = lead;
+        f.push(self.paren(&body));
+        (
+            k.num < 0,
+            self.product(
+                Ratio {
+                    num: k.num.abs(),
+                    den: k.den,
+                },
+                f,
+            ),
+        )
+    }
+
+    fn entry(&self, r: &Readable) -> String {
+        if r.groups.is_empty() {
+            return "0".into();
+        }
+        let pieces: Vec<(bool, String)> = r.groups.iter().map(|g| self.group(g)).collect();
+        self.sum(&pieces)
+    }
+}
+
+/// An entry as plain text: `a1 + 2*a2*cos(q2)`, `a4*cos(q1) + a5*cos(q1+q2)`,
+/// `-a2*sin(q2)*(2*qd1*qd2 + qd2^2)`.
+pub fn text(d: &Derivation, p: &PolyData) -> String {
+    render(d, &readable(d, p), Style::Text)
+}
+
+/// An entry as LaTeX: `a_{1} + 2\,a_{2}\,\cos q_{2}`.
+pub fn latex(d: &Derivation, p: &PolyData) -> String {
+    render(d, &readable(d, p), Style::Latex)
+}
+
+/// Renders a readable entry.
+pub fn render(d: &Derivation, r: &Readable, style: Style) -> String {
+    Printer {
+        d,
+        style,
+        coefficient: None,
+    }
+    .entry(r)
+}
+
+/// Renders a readable entry with a_k written by `coefficient(k)` (0-based k), e.g.
+/// as its definition in parentheses.
+pub fn render_with(
+    d: &Derivation,
+    r: &Readable,
+    style: Style,
+    coefficient: &dyn Fn(usize) -> String,
+) -> String {
+    Printer {
+        d,
+        style,
+        coefficient: Some(coefficient),
+    }
+    .entry(r)
+}
