@@ -1,0 +1,301 @@
+//! The printed formulas (`*_FORMULAS`) read back: a small evaluator written here parses
+//! the text and evaluates it; the 2R arm's must equal the textbook closed forms of
+//! DESIGN.md, and every printed entry of M, c and g of several robots must agree with
+//! the generated functions at random states (the text must not drift from the code).
+
+use dyngen_tests::*;
+use nalgebra::{SMatrix, SVector};
+use robots::{Planar2R, Scara, Stanford};
+
+/// A recursive-descent evaluator of the formula text: numbers (integers, decimals),
+/// names (a_k, q_i, qd_i, ...), `sin(...)`, `cos(...)`, `+ - * / ^` (integer powers)
+/// and parentheses.
+struct Eval<'a> {
+    s: &'a [u8],
+    i: usize,
+    var: &'a dyn Fn(&str) -> Option<f64>,
+}
+
+impl Eval<'_> {
+    fn run(text: &str, var: &dyn Fn(&str) -> Option<f64>) -> Result<f64, String> {
+        let mut e = Eval {
+            s: text.as_bytes(),
+            i: 0,
+            var,
+        };
+        let v = e.sum()?;
+        e.ws();
+        if e.i != e.s.len() {
+            return Err(format!("trailing input at {} in `{text}`", e.i));
+        }
+        Ok(v)
+    }
+    fn ws(&mut self) {
+        while self.i < self.s.len() && self.s[self.i] == b' ' {
+            self.i += 1;
+        }
+    }
+    fn peek(&mut self) -> Option<u8> {
+        self.ws();
+        self.s.get(self.i).copied()
+    }
+    fn eat(&mut self, c: u8) -> bool {
+        if self.peek() == Some(c) {
+            self.i += 1;
+            true
+        } else {
+            false
+        }
+    }
+    fn sum(&mut self) -> Result<f64, String> {
+        let mut v = self.product()?;
+        loop {
+            if self.eat(b'+') {
+                v += self.product()?;
+            } else if self.eat(b'-') {
+                v -= self.product()?;
+            } else {
+                return Ok(v);
+            }
+        }
+    }
+    fn product(&mut self) -> Result<f64, String> {
+        let mut v = self.unary()?;
+        loop {
+            if self.eat(b'*') {
+                v *= self.unary()?;
+            } else if self.eat(b'/') {
+                v /= self.unary()?;
+            } else {
+                return Ok(v);
+            }
+        }
+    }
+    fn unary(&mut self) -> Result<f64, String> {
+        if self.eat(b'-') {
+            return Ok(-self.unary()?);
+        }
+        let base = self.atom()?;
+        if self.eat(b'^') {
+            let start = self.i;
+            while self.i < self.s.len() && self.s[self.i].is_ascii_digit() {
+                self.i += 1;
+            }
+            let e: i32 = std::str::from_utf8(&self.s[start..self.i])
+                .unwrap()
+                .parse()
+                .map_err(|_| format!("bad exponent at {start}"))?;
+            return Ok(base.powi(e));
+        }
+        Ok(base)
+    }
+    fn atom(&mut self) -> Result<f64, String> {
+        match self.peek() {
+            Some(b'(') => {
+                self.i += 1;
+                let v = self.sum()?;
+                if !self.eat(b')') {
+                    return Err(format!("missing `)` at {}", self.i));
+                }
+                Ok(v)
+            }
+            Some(c) if c.is_ascii_digit() => {
+                let start = self.i;
+                while self.i < self.s.len()
+                    && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.')
+                {
+                    self.i += 1;
+                }
+                std::str::from_utf8(&self.s[start..self.i])
+                    .unwrap()
+                    .parse()
+                    .map_err(|_| format!("bad number at {start}"))
+            }
+            Some(c) if c.is_ascii_alphabetic() => {
+                let start = self.i;
+                while self.i < self.s.len()
+                    && (self.s[self.i].is_ascii_alphanumeric() || self.s[self.i] == b'_')
+                {
+                    self.i += 1;
+                }
+                let name = std::str::from_utf8(&self.s[start..self.i]).unwrap();
+                if name == "sin" || name == "cos" {
+                    if !self.eat(b'(') {
+                        return Err(format!("`{name}` without `(`"));
+                    }
+                    let x = self.sum()?;
+                    if !self.eat(b')') {
+                        return Err(format!("missing `)` after {name}"));
+                    }
+                    return Ok(if name == "sin" { x.sin() } else { x.cos() });
+                }
+                (self.var)(name).ok_or_else(|| format!("unknown name `{name}`"))
+            }
+            other => Err(format!(
+                "unexpected {:?} at {}",
+                other.map(char::from),
+                self.i
+            )),
+        }
+    }
+}
+
+/// The values of a state: `q1`, `qd1`, `a1`, ... (1-based).
+fn state<'a>(q: &'a [f64], qd: &'a [f64], a: &'a [f64]) -> impl Fn(&str) -> Option<f64> + 'a {
+    move |name: &str| {
+        let split = name.find(|c: char| c.is_ascii_digit())?;
+        let (stem, idx) = name.split_at(split);
+        let i: usize = idx.parse().ok()?;
+        let v = match stem {
+            "q" => q,
+            "qd" => qd,
+            "a" => a,
+            _ => return None,
+        };
+        v.get(i.checked_sub(1)?).copied()
+    }
+}
+
+fn eval(text: &str, q: &[f64], qd: &[f64], a: &[f64]) -> f64 {
+    Eval::run(text, &state(q, qd, a)).unwrap_or_else(|e| panic!("{e}: `{text}`"))
+}
+
+#[test]
+fn the_evaluator_reads_what_it_should() {
+    let v = |s: &str| eval(s, &[0.5, -0.25], &[2.0, 3.0], &[1.5]);
+    assert_eq!(v("1/2*a1*qd1^2"), 0.5 * 1.5 * 4.0);
+    assert_eq!(v("-a1*(qd1 - qd2)"), 1.5);
+    assert_eq!(v("cos(q1+q2)"), 0.25f64.cos());
+    assert_eq!(v("sin(2*q1-q2)"), 1.25f64.sin());
+    assert!(Eval::run("a1 +", &state(&[], &[], &[1.0])).is_err());
+    assert!(Eval::run("b1", &state(&[], &[], &[1.0])).is_err());
+}
+
+#[test]
+fn planar2r_reads_as_the_textbook() {
+    // The printed forms of DESIGN.md, written with cos/sin of the joint angles.
+    assert_eq!(Planar2R::MASS_MATRIX_FORMULAS[0], "a1 + 2*a2*cos(q2)");
+    assert_eq!(Planar2R::MASS_MATRIX_FORMULAS[1], "a2*cos(q2) + a3");
+    assert_eq!(Planar2R::MASS_MATRIX_FORMULAS[3], "a3");
+    assert_eq!(Planar2R::GRAVITY_FORMULAS[0], "a4*cos(q1) + a5*cos(q1+q2)");
+    assert_eq!(Planar2R::GRAVITY_FORMULAS[1], "a5*cos(q1+q2)");
+    assert_eq!(
+        Planar2R::CORIOLIS_VECTOR_FORMULAS[0],
+        "-a2*sin(q2)*(2*qd1*qd2 + qd2^2)"
+    );
+    assert_eq!(Planar2R::CORIOLIS_VECTOR_FORMULAS[1], "a2*sin(q2)*qd1^2");
+    assert!(Planar2R::GRAVITY_LATEX[0].contains("\\cos(q_{1}+q_{2})"));
+}
+
+#[test]
+fn planar2r_printed_equals_textbook_closed_forms() {
+    let mut rng = Rng(2024);
+    for _ in 0..200 {
+        let a: Vec<f64> = (0..5).map(|_| rng.range(-2.0, 2.0)).collect();
+        let q = [rng.range(-3.2, 3.2), rng.range(-3.2, 3.2)];
+        let qd = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+        let (c1, c2, s2, c12) = (q[0].cos(), q[1].cos(), q[1].sin(), (q[0] + q[1]).cos());
+        // DESIGN.md: M₁₁ = a₁ + 2a₂ cos q₂, M₁₂ = a₃ + a₂ cos q₂, M₂₂ = a₃,
+        // c₁ = −a₂ sin q₂ (q̇₂² + 2 q̇₁ q̇₂), c₂ = a₂ sin q₂ q̇₁²,
+        // g₁ = a₄ cos q₁ + a₅ cos(q₁+q₂), g₂ = a₅ cos(q₁+q₂).
+        let m = [
+            a[0] + 2.0 * a[1] * c2,
+            a[2] + a[1] * c2,
+            a[2] + a[1] * c2,
+            a[2],
+        ];
+        let c = [
+            -a[1] * s2 * (qd[1] * qd[1] + 2.0 * qd[0] * qd[1]),
+            a[1] * s2 * qd[0] * qd[0],
+        ];
+        let g = [a[3] * c1 + a[4] * c12, a[4] * c12];
+        let pm: Vec<f64> = Planar2R::MASS_MATRIX_FORMULAS
+            .iter()
+            .map(|t| eval(t, &q, &qd, &a))
+            .collect();
+        let pc: Vec<f64> = Planar2R::CORIOLIS_VECTOR_FORMULAS
+            .iter()
+            .map(|t| eval(t, &q, &qd, &a))
+            .collect();
+        let pg: Vec<f64> = Planar2R::GRAVITY_FORMULAS
+            .iter()
+            .map(|t| eval(t, &q, &qd, &a))
+            .collect();
+        assert!(rel_err(&pm, &m, 1e-300) < 1e-14, "{pm:?} {m:?}");
+        assert!(rel_err(&pc, &c, 1e-300) < 1e-14, "{pc:?} {c:?}");
+        assert!(rel_err(&pg, &g, 1e-300) < 1e-14, "{pg:?} {g:?}");
+    }
+}
+
+/// Every printed entry of M, c, g against the generated functions, at random states
+/// and random coefficients (every entry is linear in a, so any a tests the text).
+#[allow(clippy::type_complexity)]
+fn printed_agree<const N: usize, const K: usize>(
+    formulas: (&[&str], &[&str], &[&str]),
+    mass: fn(&SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
+    cvec: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
+    grav: fn(&SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
+    seed: u64,
+) -> f64 {
+    let (mf, cf, gf) = formulas;
+    assert_eq!((mf.len(), cf.len(), gf.len()), (N * N, N, N));
+    let mut rng = Rng(seed);
+    let mut worst = 0.0f64;
+    for _ in 0..50 {
+        let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
+        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let (qs, qds, as_) = (q.as_slice(), qd.as_slice(), a.as_slice());
+        let m = mass(&q, &a);
+        // Row-major formulas against nalgebra's column-major storage.
+        let pm: Vec<f64> = mf.iter().map(|t| eval(t, qs, qds, as_)).collect();
+        let rm: Vec<f64> = (0..N * N).map(|x| m[(x / N, x % N)]).collect();
+        let pc: Vec<f64> = cf.iter().map(|t| eval(t, qs, qds, as_)).collect();
+        let pg: Vec<f64> = gf.iter().map(|t| eval(t, qs, qds, as_)).collect();
+        worst = worst
+            .max(rel_err(&pm, &rm, 1e-300))
+            .max(rel_err(&pc, cvec(&q, &qd, &a).as_slice(), 1e-300))
+            .max(rel_err(&pg, grav(&q, &a).as_slice(), 1e-300));
+    }
+    worst
+}
+
+#[test]
+fn printed_formulas_agree_with_generated_code() {
+    let w = printed_agree::<2, 5>(
+        (
+            &Planar2R::MASS_MATRIX_FORMULAS,
+            &Planar2R::CORIOLIS_VECTOR_FORMULAS,
+            &Planar2R::GRAVITY_FORMULAS,
+        ),
+        Planar2R::mass_matrix,
+        Planar2R::coriolis_vector,
+        Planar2R::gravity,
+        1,
+    );
+    assert!(w < 1e-12, "Planar2R: {w:e}");
+    let w = printed_agree::<4, { Scara::K }>(
+        (
+            &Scara::MASS_MATRIX_FORMULAS,
+            &Scara::CORIOLIS_VECTOR_FORMULAS,
+            &Scara::GRAVITY_FORMULAS,
+        ),
+        Scara::mass_matrix,
+        Scara::coriolis_vector,
+        Scara::gravity,
+        2,
+    );
+    assert!(w < 1e-12, "Scara: {w:e}");
+    let w = printed_agree::<6, { Stanford::K }>(
+        (
+            &Stanford::MASS_MATRIX_FORMULAS,
+            &Stanford::CORIOLIS_VECTOR_FORMULAS,
+            &Stanford::GRAVITY_FORMULAS,
+        ),
+        Stanford::mass_matrix,
+        Stanford::coriolis_vector,
+        Stanford::gravity,
+        3,
+    );
+    assert!(w < 1e-10, "Stanford: {w:e}");
+}
