@@ -110,12 +110,31 @@ fn prints_the_planar2r_report() {
         std::fs::read_to_string(&file).unwrap(),
         "g_{2} = a_{5}\\,\\cos(q_{1}+q_{2})\n"
     );
+    // --physical: a5 = m2 d2 g0 written out (its factors in the table's order).
+    let a5 = out_line(&out_all(), "  a5 = ");
+    let o = dyngen(&[f_str(&f_path()), "--physical", "--entry", "g2"]);
+    assert!(
+        stdout(&o).ends_with(&format!("\ng2 = {a5}*cos(q1+q2)\n")),
+        "{}",
+        stdout(&o)
+    );
     let o = dyngen(&[f_str(&f_path()), "--entry", "M31"]);
     assert!(
         !o.status.success() && stderr(&o).contains("out of range"),
         "{}",
         stderr(&o)
     );
+}
+
+fn out_all() -> String {
+    stdout(&dyngen(&[f_str(&f_path())]))
+}
+
+fn out_line(out: &str, prefix: &str) -> String {
+    out.lines()
+        .find_map(|l| l.strip_prefix(prefix))
+        .unwrap_or_else(|| panic!("no `{prefix}` in {out}"))
+        .to_string()
 }
 
 fn f_path() -> PathBuf {

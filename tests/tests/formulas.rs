@@ -273,6 +273,7 @@ fn printed_formulas_agree_with_generated_code() {
         Planar2R::gravity,
         1,
     );
+    eprintln!("Planar2R: printed vs generated, worst relative difference {w:e}");
     assert!(w < 1e-12, "Planar2R: {w:e}");
     let w = printed_agree::<4, { Scara::K }>(
         (
@@ -285,6 +286,7 @@ fn printed_formulas_agree_with_generated_code() {
         Scara::gravity,
         2,
     );
+    eprintln!("Scara: printed vs generated, worst relative difference {w:e}");
     assert!(w < 1e-12, "Scara: {w:e}");
     let w = printed_agree::<6, { Stanford::K }>(
         (
@@ -297,5 +299,6 @@ fn printed_formulas_agree_with_generated_code() {
         Stanford::gravity,
         3,
     );
-    assert!(w < 1e-10, "Stanford: {w:e}");
+    eprintln!("Stanford: printed vs generated, worst relative difference {w:e}");
+    assert!(w < 1e-12, "Stanford: {w:e}");
 }
