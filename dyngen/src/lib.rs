@@ -7,6 +7,8 @@
 //! binary never links it.
 #![warn(missing_docs)]
 
+#[cfg(feature = "parser")]
+pub mod cache;
 pub mod dynamics;
 pub mod linalg;
 pub mod model;

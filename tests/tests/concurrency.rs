@@ -6,7 +6,8 @@
 //! once) and its doctests with `cargo test --doc`: no build may ever hit Symbolica's
 //! restricted-mode abort. Then, while this test holds dyngen's lock itself, a build
 //! must say once that it waits and for whom, and give up after `DYNGEN_LOCK_TIMEOUT`
-//! with an actionable message.
+//! with an actionable message. The derivation cache is off for these builds
+//! (`DYNGEN_CACHE=off`); tests/tests/cache.rs tests it.
 //!
 //! The fixture builds into the workspace's target directory with the workspace's
 //! profiles and lock file (tests/fixtures/harness.rs), so it reuses the built
@@ -25,10 +26,11 @@ static SERIAL: Mutex<()> = Mutex::new(());
 
 const ABORT: &str = "Cannot start another restricted Symbolica thread";
 
-/// dyngen's per-user lock file: the same rule as `dyngen::symbolic::session::lock_path`
-/// (which a test binary cannot call without linking Symbolica); the build's waiting
-/// message names the path, and the test checks that it is this one.
-fn lock_path() -> PathBuf {
+/// dyngen's per-user lock file in the temporary directory `tmp`: the same rule as
+/// `dyngen::symbolic::session::lock_path` (which a test binary cannot call without
+/// linking Symbolica); the build's waiting message names the path, and the test checks
+/// that it is this one.
+fn lock_path(tmp: &std::path::Path) -> PathBuf {
     #[cfg(unix)]
     let uid = {
         use std::os::unix::fs::MetadataExt;
@@ -41,7 +43,15 @@ fn lock_path() -> PathBuf {
     let user = uid
         .or_else(|| std::env::var("USER").ok())
         .unwrap_or_else(|| "user".into());
-    std::env::temp_dir().join(format!("dyngen-symbolica-{user}.lock"))
+    tmp.join(format!("dyngen-symbolica-{user}.lock"))
+}
+
+/// `cargo` for the fixture, with the derivation cache off: every build here must
+/// really derive (and so take the Symbolica allowance), not read a cached expansion.
+fn cargo(dir: &std::path::Path) -> std::process::Command {
+    let mut c = harness::cargo(dir);
+    c.env("DYNGEN_CACHE", "off");
+    c
 }
 
 fn run(cmd: &mut std::process::Command) -> (bool, String, f64) {
@@ -64,7 +74,7 @@ fn parallel_builds_share_the_allowance() {
     for round in 1..=4 {
         harness::touch(&dir.join("arm_a/src/lib.rs"));
         harness::touch(&dir.join("arm_b/src/lib.rs"));
-        let (ok, stderr, secs) = run(harness::cargo(&dir)
+        let (ok, stderr, secs) = run(cargo(&dir)
             .args(["build", "-j2", "--color=never"])
             .env("DYNGEN_TIMING", "1"));
         assert!(
@@ -85,8 +95,7 @@ fn parallel_builds_share_the_allowance() {
         times.push(secs);
     }
     // Doctests: rustdoc compiles a crate's doctests in parallel.
-    let (ok, stderr, doc_secs) =
-        run(harness::cargo(&dir).args(["test", "--doc", "-j2", "--color=never"]));
+    let (ok, stderr, doc_secs) = run(cargo(&dir).args(["test", "--doc", "-j2", "--color=never"]));
     assert!(
         !stderr.contains(ABORT),
         "doctests: Symbolica aborted:\n{stderr}"
@@ -109,10 +118,17 @@ fn a_held_allowance_is_reported_and_times_out() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let dir = harness::copy_fixture("concurrency");
     // Build the dependencies first, so the timed build below only expands the macro.
-    let (ok, stderr, _) = run(harness::cargo(&dir).args(["build", "-p", "arm_a", "--color=never"]));
+    let (ok, stderr, _) = run(cargo(&dir).args(["build", "-p", "arm_a", "--color=never"]));
     assert!(ok, "{stderr}");
 
-    let path = lock_path();
+    // The build below runs with its own TMPDIR, so the lock this test holds is a
+    // private one: holding the real one while waiting for cargo's own lock on the
+    // target directory deadlocks with any other build there that waits for the real
+    // one (until DYNGEN_LOCK_TIMEOUT), as seen with several worktrees sharing a
+    // target directory. The build gives up before it could start Symbolica.
+    let tmp = harness::fixture_dir("concurrency-tmp");
+    std::fs::create_dir_all(&tmp).expect("temporary directory");
+    let path = lock_path(&tmp);
     let mut lock = std::fs::OpenOptions::new()
         .read(true)
         .write(true)
@@ -127,9 +143,10 @@ fn a_held_allowance_is_reported_and_times_out() {
     lock.flush().expect("flush");
 
     harness::touch(&dir.join("arm_a/src/lib.rs"));
-    let (ok, stderr, secs) = run(harness::cargo(&dir)
+    let (ok, stderr, secs) = run(cargo(&dir)
         .args(["build", "-p", "arm_a", "--color=never"])
-        .env("DYNGEN_LOCK_TIMEOUT", "2"));
+        .env("DYNGEN_LOCK_TIMEOUT", "2")
+        .env("TMPDIR", &tmp));
     lock.unlock().expect("unlock");
     drop(lock);
 
@@ -160,6 +177,6 @@ fn a_held_allowance_is_reported_and_times_out() {
 
     // With the lock free again, the same build succeeds.
     harness::touch(&dir.join("arm_a/src/lib.rs"));
-    let (ok, stderr, _) = run(harness::cargo(&dir).args(["build", "-p", "arm_a", "--color=never"]));
+    let (ok, stderr, _) = run(cargo(&dir).args(["build", "-p", "arm_a", "--color=never"]));
     assert!(ok, "{stderr}");
 }
