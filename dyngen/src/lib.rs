@@ -24,6 +24,8 @@ compile_error!(
 #[doc(hidden)]
 pub extern crate alloc;
 
+#[cfg(feature = "parser")]
+pub mod cache;
 pub mod dynamics;
 pub mod linalg;
 pub mod model;
