@@ -141,6 +141,13 @@ impl Planar2R {
         "-a_{2}\\,\\sin q_{2}\\,\\left(2\\,\\dot q_{1}\\,\\dot q_{2} + \\dot q_{2}^{2}\\right)",
         "a_{2}\\,\\dot q_{1}^{2}\\,\\sin q_{2}",
     ];
+    /// C(q, q̇) entries (Christoffel form) as LaTeX (row-major).
+    pub const CORIOLIS_MATRIX_LATEX: [&'static str; 4usize] = [
+        "-a_{2}\\,\\dot q_{2}\\,\\sin q_{2}",
+        "-a_{2}\\,\\sin q_{2}\\,\\left(\\dot q_{1} + \\dot q_{2}\\right)",
+        "a_{2}\\,\\dot q_{1}\\,\\sin q_{2}",
+        "0",
+    ];
     /// g(q) entries as LaTeX.
     pub const GRAVITY_LATEX: [&'static str; 2usize] = [
         "a_{4}\\,\\cos q_{1} + a_{5}\\,\\cos(q_{1}+q_{2})",
@@ -160,9 +167,9 @@ impl Planar2R {
     pub const OPERATION_COUNTS: [(&'static str, usize, usize, usize, usize); 5] = [
         ("mass_matrix", 4usize, 3usize, 2usize, 2usize),
         ("coriolis_matrix", 8usize, 1usize, 5usize, 1usize),
-        ("coriolis_vector", 10usize, 1usize, 7usize, 1usize),
-        ("gravity", 9usize, 3usize, 5usize, 2usize),
-        ("inverse_dynamics", 30usize, 13usize, 18usize, 11usize),
+        ("coriolis_vector", 10usize, 1usize, 6usize, 2usize),
+        ("gravity", 9usize, 3usize, 4usize, 2usize),
+        ("inverse_dynamics", 30usize, 13usize, 15usize, 11usize),
     ];
     /// Number of `sin_cos` evaluations (one per revolute joint).
     pub const SIN_COS_CALLS: usize = 2usize;
@@ -178,6 +185,14 @@ impl Planar2R {
     pub const CORIOLIS_VECTOR_FORMULAS: [&'static str; 2usize] = [
         "-a2*sin(q2)*(2*qd1*qd2 + qd2^2)",
         "a2*sin(q2)*qd1^2",
+    ];
+    /// C(q, q̇) (Christoffel form) entry by entry, row-major, in the a_k, the joint
+    /// angles and q̇_i (`qd`).
+    pub const CORIOLIS_MATRIX_FORMULAS: [&'static str; 4usize] = [
+        "-a2*sin(q2)*qd2",
+        "-a2*sin(q2)*(qd1 + qd2)",
+        "a2*sin(q2)*qd1",
+        "0",
     ];
     /// g(q) entry by entry.
     pub const GRAVITY_FORMULAS: [&'static str; 2usize] = [
@@ -259,13 +274,13 @@ impl Planar2R {
 - M22 = `a3`
 */
     #[inline]
-    pub fn mass_matrix<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn mass_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 2usize> {
         let [_, q2] = q.data.0[0];
         let [a1, a2, a3, _, _] = a.data.0[0];
-        let (s2, c2) = q2.sin_cos();
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (mut w0, mut w1, mut w2): (T, T, T);
         let mut o = [T::zero(); 4usize];
         o[1] = c2 * a2;
@@ -278,9 +293,15 @@ impl Planar2R {
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[2]], [o[1], o[3]]]),
         )
     }
-    /// C(q, q̇) from the Christoffel symbols: C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i.
+    /**C(q, q̇) from the Christoffel symbols: C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i, so Ṁ − 2C is skew-symmetric (qd_i = q̇_i):
+
+- C11 = `-a2*sin(q2)*qd2`
+- C12 = `-a2*sin(q2)*(qd1 + qd2)`
+- C21 = `a2*sin(q2)*qd1`
+- C22 = `0`
+*/
     #[inline]
-    pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
@@ -288,7 +309,7 @@ impl Planar2R {
         let [_, q2] = q.data.0[0];
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, _, _] = a.data.0[0];
-        let (s2, c2) = q2.sin_cos();
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (mut w0, mut w1, mut w2, mut w3, mut w4): (T, T, T, T, T);
         let mut o = [T::zero(); 4usize];
         w0 = s2 * a2;
@@ -308,7 +329,7 @@ impl Planar2R {
 - c2 = `a2*sin(q2)*qd1^2`
 */
     #[inline]
-    pub fn coriolis_vector<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn coriolis_vector<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
@@ -316,60 +337,7 @@ impl Planar2R {
         let [_, q2] = q.data.0[0];
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, _, _] = a.data.0[0];
-        let (s2, c2) = q2.sin_cos();
-        let (mut w0, mut w1, mut w2, mut w3): (T, T, T, T);
-        let mut o = [T::zero(); 2usize];
-        o[0] = qd1 * (-::dyngen::nalgebra::convert::<f64, T>(2.0));
-        o[1] = qd2 * (-::dyngen::nalgebra::convert::<f64, T>(1.0));
-        o[0] = o[0] + o[1];
-        o[1] = s2 * a2;
-        o[0] = qd2 * o[0] * o[1];
-        w2 = qd1 * qd1;
-        o[1] = o[1] * w2;
-        ::dyngen::nalgebra::SVector::from_array_storage(
-            ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
-        )
-    }
-    /**g(q) = ∂U/∂q, the torques that hold the arm static:
-
-- g1 = `a4*cos(q1) + a5*cos(q1+q2)`
-- g2 = `a5*cos(q1+q2)`
-*/
-    #[inline]
-    pub fn gravity<T: ::dyngen::nalgebra::RealField + Copy>(
-        q: &::dyngen::nalgebra::SVector<T, 2usize>,
-        a: &::dyngen::nalgebra::SVector<T, 5usize>,
-    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let [q1, q2] = q.data.0[0];
-        let [_, _, _, a4, a5] = a.data.0[0];
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (mut w0, mut w1, mut w2, mut w3): (T, T, T, T);
-        let mut o = [T::zero(); 2usize];
-        w0 = c1 * a4;
-        o[0] = s1 * s2 * (-::dyngen::nalgebra::convert::<f64, T>(1.0));
-        o[1] = c1 * c2;
-        o[0] = o[0] + o[1];
-        o[1] = a5 * o[0];
-        o[0] = w0 + o[1];
-        ::dyngen::nalgebra::SVector::from_array_storage(
-            ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
-        )
-    }
-    /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
-    #[inline]
-    pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy>(
-        q: &::dyngen::nalgebra::SVector<T, 2usize>,
-        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
-        qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
-        a: &::dyngen::nalgebra::SVector<T, 5usize>,
-    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let [q1, q2] = q.data.0[0];
-        let [qd1, qd2] = qd.data.0[0];
-        let [qdd1, qdd2] = qdd.data.0[0];
-        let [a1, a2, a3, a4, a5] = a.data.0[0];
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (
             mut w0,
             mut w1,
@@ -380,52 +348,164 @@ impl Planar2R {
             mut w6,
             mut w7,
         ): (T, T, T, T, T, T, T, T);
-        let mut o = [T::zero(); 7usize];
-        o[1] = c2 * a2;
-        o[0] = ::dyngen::nalgebra::convert::<f64, T>(2.0) * o[1];
-        o[0] = a1 + o[0];
-        o[1] = a3 + o[1];
-        o[3] = qd1 * (-::dyngen::nalgebra::convert::<f64, T>(2.0));
-        o[4] = qd2 * (-::dyngen::nalgebra::convert::<f64, T>(1.0));
-        o[3] = o[3] + o[4];
-        o[4] = s2 * a2;
-        o[3] = qd2 * o[3] * o[4];
-        w4 = qd1 * qd1;
-        o[4] = o[4] * w4;
-        w4 = c1 * a4;
-        o[5] = s1 * s2 * (-::dyngen::nalgebra::convert::<f64, T>(1.0));
-        o[6] = c1 * c2;
-        o[5] = o[5] + o[6];
-        o[6] = a5 * o[5];
-        o[5] = w4 + o[6];
-        o[2] = a3;
+        let mut o = [T::zero(); 2usize];
+        w0 = qd1 * qd1;
+        w1 = qd1 + qd2;
+        w2 = w0 * s2;
+        w3 = w1 * w1;
+        w4 = w2 * a2;
+        w5 = w3 * a2;
+        w6 = s2 * w5;
+        w7 = w4 - w6;
+        o[0] = w7;
+        o[1] = w4;
         ::dyngen::nalgebra::SVector::from_array_storage(
-            ::dyngen::nalgebra::ArrayStorage([
-                [
-                    o[3] + o[5] + o[0] * qdd1 + o[1] * qdd2,
-                    o[4] + o[6] + o[1] * qdd1 + o[2] * qdd2,
-                ],
-            ]),
+            ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
     }
-    /// The same robot as a numeric [`::dyngen::Model`], for `dyngen::numeric`.
-    pub fn model(p: &Planar2RParams) -> ::dyngen::Model {
-        ::dyngen::Model {
-            links: ::std::vec![
-                ::dyngen::Link { kind : ::dyngen::JointKind::Revolute, theta : 0f64, d :
-                0f64, a : p.l1, alpha : 0f64, mass : p.m1, com : [(p.d1 - p.l1), 0f64,
-                0f64], inertia : [p.Ixx1, p.Iyy1, p.Izz1, 0f64, 0f64, 0f64], viscous :
-                0.0, coulomb : 0.0, rotor_inertia : 0.0, }, ::dyngen::Link { kind :
-                ::dyngen::JointKind::Revolute, theta : 0f64, d : 0f64, a : p.l2, alpha :
-                0f64, mass : p.m2, com : [(p.d2 - p.l2), 0f64, 0f64], inertia : [p.Ixx2,
-                p.Iyy2, p.Izz2, 0f64, 0f64, 0f64], viscous : 0.0, coulomb : 0.0,
-                rotor_inertia : 0.0, }
-            ],
-            gravity: [0f64, (-p.g0), 0f64],
-            convention: ::dyngen::Convention::Standard,
-            base: ::dyngen::compose(&[]),
-            tool: ::dyngen::compose(&[]),
-        }
+    /**g(q) = ∂U/∂q, the torques that hold the arm static:
+
+- g1 = `a4*cos(q1) + a5*cos(q1+q2)`
+- g2 = `a5*cos(q1+q2)`
+*/
+    #[inline]
+    pub fn gravity<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        let [q1, q2] = q.data.0[0];
+        let [_, _, _, a4, a5] = a.data.0[0];
+        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
+        let (mut w0, mut w1, mut w2, mut w3, mut w4, mut w5): (T, T, T, T, T, T);
+        let mut o = [T::zero(); 2usize];
+        w0 = s1 * s2;
+        w1 = c1 * c2;
+        w2 = w1 - w0;
+        w3 = c1 * a4;
+        w4 = w2 * a5;
+        w5 = w3 + w4;
+        o[0] = w5;
+        o[1] = w4;
+        ::dyngen::nalgebra::SVector::from_array_storage(
+            ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
+        )
+    }
+    /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
+    #[inline]
+    pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        let [q1, q2] = q.data.0[0];
+        let [qd1, qd2] = qd.data.0[0];
+        let [qdd1, qdd2] = qdd.data.0[0];
+        let [a1, a2, a3, a4, a5] = a.data.0[0];
+        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
+        let (
+            mut w0,
+            mut w1,
+            mut w2,
+            mut w3,
+            mut w4,
+            mut w5,
+            mut w6,
+            mut w7,
+            mut w8,
+            mut w9,
+            mut w10,
+            mut w11,
+            mut w12,
+            mut w13,
+            mut w14,
+            mut w15,
+            mut w16,
+            mut w17,
+            mut w18,
+            mut w19,
+            mut w20,
+            mut w21,
+            mut w22,
+            mut w23,
+            mut w24,
+            mut w25,
+        ): (
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+            T,
+        );
+        let mut o = [T::zero(); 2usize];
+        w0 = qd1 * qd1;
+        w1 = qd1 + qd2;
+        w2 = qdd1 + qdd2;
+        w3 = s1 * s2;
+        w4 = w0 * s2;
+        w5 = c1 * c2;
+        w6 = qdd1 * c2;
+        w7 = w5 - w3;
+        w8 = w4 + w6;
+        w9 = w1 * w1;
+        w10 = a1 - a3;
+        w11 = qdd1 * w10;
+        w12 = c1 * a4;
+        w13 = w11 + w12;
+        w14 = w2 * a3;
+        w15 = w7 * a5;
+        w16 = w14 + w15;
+        w17 = w8 * a2;
+        w18 = w16 + w17;
+        w19 = w13 + w18;
+        w20 = w9 * a2;
+        w21 = w2 * a2;
+        w22 = s2 * w20;
+        w23 = c2 * w21;
+        w24 = w23 - w22;
+        w25 = w19 + w24;
+        o[0] = w25;
+        o[1] = w18;
+        ::dyngen::nalgebra::SVector::from_array_storage(
+            ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
+        )
+    }
+    ::dyngen::__with_alloc! {
+        #[doc =
+        r" The same robot as a numeric [`::dyngen::Model`], for `dyngen::numeric`."] pub
+        fn model(p : & Planar2RParams) -> ::dyngen::Model { ::dyngen::Model { links :
+        ::dyngen::alloc::vec![::dyngen::Link { kind : ::dyngen::JointKind::Revolute,
+        theta : 0f64, d : 0f64, a : p.l1, alpha : 0f64, mass : p.m1, com : [(p.d1 - p
+        .l1), 0f64, 0f64], inertia : [p.Ixx1, p.Iyy1, p.Izz1, 0f64, 0f64, 0f64], viscous
+        : 0.0, coulomb : 0.0, rotor_inertia : 0.0, }, ::dyngen::Link { kind :
+        ::dyngen::JointKind::Revolute, theta : 0f64, d : 0f64, a : p.l2, alpha : 0f64,
+        mass : p.m2, com : [(p.d2 - p.l2), 0f64, 0f64], inertia : [p.Ixx2, p.Iyy2, p
+        .Izz2, 0f64, 0f64, 0f64], viscous : 0.0, coulomb : 0.0, rotor_inertia : 0.0, }],
+        gravity : [0f64, (- p.g0), 0f64], convention : ::dyngen::Convention::Standard,
+        base : ::dyngen::compose(& []), tool : ::dyngen::compose(& []), } }
     }
 }
 #[allow(
@@ -440,7 +520,7 @@ impl Planar2R {
 impl Planar2R {
     /// Joint friction F_v q̇ + F_c sign(q̇), sign(0) = 0 (zero where none is modelled).
     #[inline]
-    pub fn friction<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn friction<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
@@ -450,7 +530,7 @@ impl Planar2R {
     }
     /// Kinetic energy T = ½ q̇ᵀ M(q) q̇.
     #[inline]
-    pub fn kinetic_energy<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn kinetic_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
@@ -458,7 +538,7 @@ impl Planar2R {
         let [_, q2] = q.data.0[0];
         let [qd1, qd2] = qd.data.0[0];
         let [a1, a2, a3, _, _] = a.data.0[0];
-        let (s2, c2) = q2.sin_cos();
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (
             mut w0,
             mut w1,
@@ -481,14 +561,14 @@ impl Planar2R {
     }
     /// Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.
     #[inline]
-    pub fn potential_energy<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn potential_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> T {
         let [q1, q2] = q.data.0[0];
         let [_, _, _, a4, a5] = a.data.0[0];
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (mut w0, mut w1, mut w2): (T, T, T);
         w0 = s2 * c1;
         w1 = s1 * c2;
@@ -497,7 +577,7 @@ impl Planar2R {
     }
     /// The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.
     #[inline]
-    pub fn regressor<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn regressor<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
@@ -505,8 +585,8 @@ impl Planar2R {
         let [q1, q2] = q.data.0[0];
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
-        let (s1, c1) = q1.sin_cos();
-        let (s2, c2) = q2.sin_cos();
+        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
+        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (
             mut w0,
             mut w1,
@@ -521,35 +601,49 @@ impl Planar2R {
             mut w10,
             mut w11,
             mut w12,
-        ): (T, T, T, T, T, T, T, T, T, T, T, T, T);
-        w0 = c2 * qdd2;
-        w1 = c2 * qdd1;
-        w2 = s2 * qd2;
-        w3 = w2 * qd2;
-        w4 = s2 * qd1;
-        w5 = w4 * qd2;
-        w6 = w0 + ::dyngen::nalgebra::convert::<f64, T>(2.0) * w1 - w3
-            - ::dyngen::nalgebra::convert::<f64, T>(2.0) * w5;
-        w7 = c1 * c2;
-        w8 = s1 * s2;
-        w9 = w7 - w8;
-        w10 = qdd2 + qdd1;
-        w11 = w4 * qd1;
-        w12 = w1 + w11;
+            mut w13,
+            mut w14,
+        ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+        let mut o = [T::zero(); 10usize];
+        w0 = qd1 * qd1;
+        w1 = qd1 + qd2;
+        w2 = qdd1 + qdd2;
+        w3 = s1 * s2;
+        w4 = w0 * s2;
+        w5 = c1 * c2;
+        w6 = qdd1 * c2;
+        w7 = w5 - w3;
+        w8 = w4 + w6;
+        w9 = w1 * w1;
+        w10 = s2 * w9;
+        w11 = c2 * w2;
+        w12 = w11 - w10;
+        w13 = w8 + w12;
+        w14 = w2 - qdd1;
+        o[0] = qdd1;
+        o[1] = w13;
+        o[2] = w14;
+        o[3] = c1;
+        o[4] = w7;
+        o[5] = T::zero();
+        o[6] = w8;
+        o[7] = w2;
+        o[8] = T::zero();
+        o[9] = w7;
         ::dyngen::nalgebra::SMatrix::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([
-                [qdd1, T::zero()],
-                [w6, w12],
-                [qdd2, w10],
-                [c1, T::zero()],
-                [w9, w9],
+                [o[0], o[5]],
+                [o[1], o[6]],
+                [o[2], o[7]],
+                [o[3], o[8]],
+                [o[4], o[9]],
             ]),
         )
     }
     /// Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free
     /// LDLᵀ solve; an error when M is not positive definite for these numbers.
     #[inline]
-    pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy>(
+    pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         tau: &::dyngen::nalgebra::SVector<T, 2usize>,
@@ -605,8 +699,8 @@ impl ::dyngen::Dynamics<2usize, 5usize> for Planar2R {
     ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
         Planar2R::inverse_dynamics(q, qd, qdd, a)
     }
-    fn model(p: &Planar2RParams) -> ::dyngen::Model {
-        Planar2R::model(p)
+    ::dyngen::__with_alloc! {
+        fn model(p : & Planar2RParams) -> ::dyngen::Model { Planar2R::model(p) }
     }
     fn friction(
         qd: &::dyngen::nalgebra::SVector<f64, 2usize>,

@@ -232,6 +232,15 @@ fn the_standalone_file_builds_without_symbolica_and_agrees() {
         !text.to_lowercase().contains("symbolica::"),
         "the file uses Symbolica"
     );
+    // The committed copy (used by tests/tests/standalone.rs) must be what the tool
+    // writes today: any change to the emitter shows up here until it is regenerated
+    // (`cargo run -p dyngen-cli -- dyngen-cli/examples/planar2r.dyn --emit-rs
+    // dyngen-cli/generated/planar2r.rs`).
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/planar2r.rs");
+    assert!(
+        std::fs::read_to_string(&committed).unwrap() == text,
+        "dyngen-cli/generated/planar2r.rs is stale: regenerate it"
+    );
     let main = r#"
 mod planar2r;
 use dyngen::nalgebra::{Vector2, SVector};

@@ -59,11 +59,20 @@ pub fn expand(robot: &Robot, v: &Validated) -> syn::Result<TokenStream> {
         max_coefficients: v.limits.coefficients.unwrap_or(default.max_coefficients),
         max_seconds: v.limits.seconds.unwrap_or(default.max_seconds),
     };
+    let peak_before = peak_memory_mib();
     let d = symbolic::derive(spec, budget)
         .map_err(|e| syn::Error::new(robot.name.span(), format!("dyngen: {e}")))?;
+    let out = emit::emit(&d, &names);
     if timing {
+        // Peak memory of the whole compiler process (VmHWM): an upper bound for what
+        // this expansion needed; "was" is the peak before it started.
+        let memory = match (peak_before, peak_memory_mib()) {
+            (Some(b), Some(a)) => format!("; compiler peak memory {a} MiB (was {b} MiB)"),
+            _ => String::new(),
+        };
         eprintln!(
-            "dyngen: derived {} ({} joints, {} coefficients) in {:.3} s ({:.3} s with waiting for the lock)",
+            "dyngen: derived {} ({} joints, {} coefficients) in {:.3} s; parsed, derived and \
+             emitted in {:.3} s (with waiting for the lock){memory}",
             spec.name,
             d.n(),
             d.k(),
@@ -71,7 +80,6 @@ pub fn expand(robot: &Robot, v: &Validated) -> syn::Result<TokenStream> {
             start.elapsed().as_secs_f64()
         );
     }
-    let out = emit::emit(&d, &names);
 
     if let (Some(cache), Some(key)) = (&cache, &key) {
         // Store only what reads back as the same tokens: same text, and the same
@@ -188,4 +196,12 @@ fn same_trees(a: TokenStream, b: TokenStream) -> bool {
         }
     }
     b.next().is_none()
+}
+
+/// The process's peak resident memory in MiB (Linux `/proc/self/status`, VmHWM).
+fn peak_memory_mib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024)
 }

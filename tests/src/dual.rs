@@ -373,16 +373,18 @@ impl<const D: usize> ComplexField for Dual<D> {
     fn conjugate(self) -> Self {
         self
     }
+    // The value part through `dyngen::trig::sin_cos`, the f64 sin/cos the generated
+    // code uses, so value parts equal the f64 results bit for bit.
     fn sin(self) -> Self {
-        let (s, c) = self.re.sin_cos();
+        let (s, c) = dyngen::trig::sin_cos(self.re);
         self.chain(s, c)
     }
     fn cos(self) -> Self {
-        let (s, c) = self.re.sin_cos();
+        let (s, c) = dyngen::trig::sin_cos(self.re);
         self.chain(c, -s)
     }
     fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.re.sin_cos();
+        let (s, c) = dyngen::trig::sin_cos(self.re);
         (self.chain(s, c), self.chain(c, -s))
     }
     fn tan(self) -> Self {

@@ -302,3 +302,119 @@ fn printed_formulas_agree_with_generated_code() {
     eprintln!("Stanford: printed vs generated, worst relative difference {w:e}");
     assert!(w < 1e-12, "Stanford: {w:e}");
 }
+
+/// Every printed entry of the Christoffel C(q, q̇) against `coriolis_matrix`.
+#[allow(clippy::type_complexity)]
+fn printed_c_agree<const N: usize, const K: usize>(
+    formulas: &[&str],
+    cmat: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
+    seed: u64,
+) -> f64 {
+    assert_eq!(formulas.len(), N * N);
+    let mut rng = Rng(seed);
+    let mut worst = 0.0f64;
+    for _ in 0..50 {
+        let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
+        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let c = cmat(&q, &qd, &a);
+        let pc: Vec<f64> = formulas
+            .iter()
+            .map(|t| eval(t, q.as_slice(), qd.as_slice(), a.as_slice()))
+            .collect();
+        let rc: Vec<f64> = (0..N * N).map(|x| c[(x / N, x % N)]).collect();
+        worst = worst.max(rel_err(&pc, &rc, 1e-300));
+    }
+    worst
+}
+
+#[test]
+fn printed_coriolis_matrix_agrees_with_generated_code() {
+    let w = printed_c_agree::<2, 5>(
+        &Planar2R::CORIOLIS_MATRIX_FORMULAS,
+        Planar2R::coriolis_matrix,
+        4,
+    );
+    assert!(w < 1e-12, "Planar2R: {w:e}");
+    let w = printed_c_agree::<4, { Scara::K }>(
+        &Scara::CORIOLIS_MATRIX_FORMULAS,
+        Scara::coriolis_matrix,
+        5,
+    );
+    assert!(w < 1e-12, "Scara: {w:e}");
+    let w = printed_c_agree::<6, { Stanford::K }>(
+        &Stanford::CORIOLIS_MATRIX_FORMULAS,
+        Stanford::coriolis_matrix,
+        6,
+    );
+    eprintln!("Stanford: printed C vs generated, worst relative difference {w:e}");
+    assert!(w < 1e-12, "Stanford: {w:e}");
+    // The 2R arm's C as in DESIGN.md: C11 = −a2 s2 q̇2, C12 = −a2 s2 (q̇1 + q̇2),
+    // C21 = a2 s2 q̇1, C22 = 0 (checked as values: the text's form is the printer's).
+    let mut rng = Rng(9);
+    for _ in 0..20 {
+        let q = [rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)];
+        let qd = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+        let a: Vec<f64> = (0..5).map(|_| rng.range(-1.0, 1.0)).collect();
+        let s2 = q[1].sin();
+        let want = [
+            -a[1] * s2 * qd[1],
+            -a[1] * s2 * (qd[0] + qd[1]),
+            a[1] * s2 * qd[0],
+            0.0,
+        ];
+        let got: Vec<f64> = Planar2R::CORIOLIS_MATRIX_FORMULAS
+            .iter()
+            .map(|t| eval(t, &q, &qd, &a))
+            .collect();
+        assert!(rel_err(&got, &want, 1e-300) < 1e-14, "{got:?} {want:?}");
+    }
+}
+
+/// Each printed coefficient definition (`COEFFICIENT_EXPRESSIONS`, in the physical
+/// parameters) evaluated at random parameters equals `coefficients()`.
+#[test]
+fn printed_coefficient_definitions_agree_with_coefficients() {
+    fn check<const NP: usize, const K: usize>(
+        names: &[&str; NP],
+        texts: &[&str; K],
+        coefficients: impl Fn([f64; NP]) -> SVector<f64, K>,
+        seed: u64,
+    ) -> f64 {
+        let mut rng = Rng(seed);
+        let mut worst = 0.0f64;
+        for _ in 0..20 {
+            let values = random_params(names, &mut rng);
+            let var = |n: &str| names.iter().position(|x| *x == n).map(|i| values[i]);
+            let printed: Vec<f64> = texts
+                .iter()
+                .map(|t| Eval::run(t, &var).unwrap_or_else(|e| panic!("{e}: `{t}`")))
+                .collect();
+            let a = coefficients(values.clone().try_into().expect("length"));
+            worst = worst.max(rel_err(&printed, a.as_slice(), 1e-300));
+        }
+        worst
+    }
+    let w = check(
+        &Planar2R::PARAMETER_NAMES,
+        &Planar2R::COEFFICIENT_EXPRESSIONS,
+        |v| Planar2R::coefficients(&robots::Planar2RParams::from_values(v)),
+        10,
+    );
+    assert!(w < 1e-14, "Planar2R: {w:e}");
+    let w = check(
+        &Scara::PARAMETER_NAMES,
+        &Scara::COEFFICIENT_EXPRESSIONS,
+        |v| Scara::coefficients(&robots::ScaraParams::from_values(v)),
+        11,
+    );
+    assert!(w < 1e-14, "Scara: {w:e}");
+    let w = check(
+        &Stanford::PARAMETER_NAMES,
+        &Stanford::COEFFICIENT_EXPRESSIONS,
+        |v| Stanford::coefficients(&robots::StanfordParams::from_values(v)),
+        12,
+    );
+    eprintln!("Stanford: printed coefficient definitions vs coefficients(), worst {w:e}");
+    assert!(w < 1e-14, "Stanford: {w:e}");
+}

@@ -903,6 +903,8 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         .map(|p| readable::text(d, p))
         .collect();
     let g_text: Vec<String> = d.gravity.iter().map(|p| readable::text(d, p)).collect();
+    let cm_text: Vec<String> = d.coriolis.iter().map(|p| readable::text(d, p)).collect();
+    let cm_latex: Vec<String> = d.coriolis.iter().map(|p| readable::latex(d, p)).collect();
     let k_dyn = d.k_dynamics;
     let m_latex: Vec<String> = d.mass.iter().map(|p| readable::latex(d, p)).collect();
     let c_latex: Vec<String> = d
@@ -993,6 +995,11 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         "c(q, q̇) = C(q, q̇) q̇ (qd_i = q̇_i):\n\n{}",
         doc_list("c", &c_text, 1)
     );
+    let cm_doc = format!(
+        "C(q, q̇) from the Christoffel symbols: C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − \
+         ∂M_ij/∂q_k) q̇_i, so Ṁ − 2C is skew-symmetric (qd_i = q̇_i):\n\n{}",
+        doc_list("C", &cm_text, n)
+    );
     let g_doc = format!(
         "g(q) = ∂U/∂q, the torques that hold the arm static:\n\n{}",
         doc_list("g", &g_text, 1)
@@ -1053,6 +1060,8 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub const MASS_MATRIX_LATEX: [&'static str; #nn] = [#(#m_latex),*];
             /// c(q, q̇) entries as LaTeX.
             pub const CORIOLIS_VECTOR_LATEX: [&'static str; #n] = [#(#c_latex),*];
+            /// C(q, q̇) entries (Christoffel form) as LaTeX (row-major).
+            pub const CORIOLIS_MATRIX_LATEX: [&'static str; #nn] = [#(#cm_latex),*];
             /// g(q) entries as LaTeX.
             pub const GRAVITY_LATEX: [&'static str; #n] = [#(#g_latex),*];
             /// The coefficients' definitions as LaTeX.
@@ -1068,6 +1077,9 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub const MASS_MATRIX_FORMULAS: [&'static str; #nn] = [#(#m_text),*];
             /// c(q, q̇) = C(q, q̇) q̇ entry by entry, in the a_k, the joint angles and q̇_i (`qd`).
             pub const CORIOLIS_VECTOR_FORMULAS: [&'static str; #n] = [#(#c_text),*];
+            /// C(q, q̇) (Christoffel form) entry by entry, row-major, in the a_k, the joint
+            /// angles and q̇_i (`qd`).
+            pub const CORIOLIS_MATRIX_FORMULAS: [&'static str; #nn] = [#(#cm_text),*];
             /// g(q) entry by entry.
             pub const GRAVITY_FORMULAS: [&'static str; #n] = [#(#g_text),*];
             /// The parameter names, in the order of the fields of the parameter struct.
@@ -1082,7 +1094,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub fn mass_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
                 #mass_body
             }
-            /// C(q, q̇) from the Christoffel symbols: C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i.
+            #[doc = #cm_doc]
             #[inline]
             pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
                 #coriolis_body

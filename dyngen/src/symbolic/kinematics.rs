@@ -26,6 +26,8 @@ use crate::model::{Convention, JointKind};
 pub struct LinkMotion {
     /// ω_i in frame i.
     pub omega: V3,
+    /// v_i (the origin of frame i) in frame i.
+    pub v: V3,
     /// v_ci in frame i.
     pub v_com: V3,
     /// p_ci in the base frame.
@@ -128,6 +130,7 @@ fn moving_frames_modified(l: &Layout, joints: &[JointPolys]) -> Vec<LinkMotion> 
         let p_com = reduce3(add(&p, &mul(&r0, &j.com, l)), l);
         out.push(LinkMotion {
             omega: omega.clone(),
+            v: v.clone(),
             v_com,
             p_com,
         });
@@ -166,6 +169,7 @@ fn moving_frames_standard(layout: &Layout, joints: &[JointPolys]) -> Vec<LinkMot
         let p_com = reduce3(add(&p, &mul(&r0, &j.com, l)), l);
         out.push(LinkMotion {
             omega: omega.clone(),
+            v: v.clone(),
             v_com,
             p_com,
         });

@@ -2,23 +2,34 @@
 //! g(q) = ∂U/∂q, and C(q, q̇) from the Christoffel symbols of M.
 
 use super::kinematics::LinkMotion;
-use super::ring::{dot, Layout, Poly, V3};
+use super::ring::{cross, dot, Layout, Poly, V3};
 use super::setup::JointPolys;
 
-/// T = Σ_i ½ m_i v_ciᵀ v_ci + ½ ω_iᵀ I_ci ω_i.
+/// T = Σ_i ½ m_i v_ciᵀ v_ci + ½ ω_iᵀ I_ci ω_i, computed from the origin velocity v_i
+/// (v_ci = v_i + ω_i × r_ci) as
+///
+/// T_i = ½ m vᵀv + m r_c·(v × ω) + ½ ωᵀ I_c ω + ½ m (|r_c|² |ω|² − (r_c·ω)²):
+/// the same polynomial, but the large products v·v and v × ω never carry r_c, so far
+/// fewer terms are multiplied than in |v_c|² (Panda: most of the derivation time).
 pub fn kinetic_energy(l: &Layout, joints: &[JointPolys], motion: &[LinkMotion]) -> Poly {
     let half = l.rational(1, 2);
     let mut t = l.zero();
     for (j, m) in joints.iter().zip(motion) {
-        let w = &m.omega;
+        let (w, v, c) = (&m.omega, &m.v, &j.com);
         let [xx, yy, zz, xy, xz, yz] = &j.inertia;
         let iw: V3 = [
             &(&(xx * &w[0]) + &(xy * &w[1])) + &(xz * &w[2]),
             &(&(xy * &w[0]) + &(yy * &w[1])) + &(yz * &w[2]),
             &(&(xz * &w[0]) + &(yz * &w[1])) + &(zz * &w[2]),
         ];
-        let ti = &(&j.mass * &dot(&m.v_com, &m.v_com)) + &dot(w, &iw);
-        t = &t + &(&half * &ti);
+        let vv = l.reduce(&dot(v, v));
+        let vxw = cross(v, w);
+        let ww = l.reduce(&dot(w, w));
+        let cw = dot(c, w);
+        let parallel = &(&dot(c, c) * &ww) - &(&cw * &cw);
+        let twice = &(&(&j.mass * &(&vv + &parallel)) + &dot(w, &iw))
+            + &(&(&j.mass * &dot(c, &vxw)) * &l.rational(2, 1));
+        t = &t + &l.reduce(&(&half * &twice));
     }
     l.reduce(&t)
 }
