@@ -314,3 +314,40 @@ fn main() {
         "{printed}"
     );
 }
+
+/// The showcase: the Stanford arm with inertias written as I = m k² (radii of
+/// gyration, as Bejczy's TM 33-669 did): the coefficient table is in m_i, k_i and the
+/// centres of mass, and M₁₁ carries the textbook's (m₃ + … + m₆) sin²q₂ q₃² term.
+#[test]
+fn the_gyration_showcase() {
+    let f = example("stanford_gyration.dyn");
+    let o = dyngen(&[
+        f.to_str().unwrap(),
+        "--show",
+        "coefficients",
+        "--entry",
+        "M11",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("\n  a5 = m3 + m4 + m5 + m6\n"), "{out}");
+    // Every inertia enters through a radius of gyration: no I_xx-style name is left.
+    let table: Vec<&str> = out.lines().filter(|l| l.starts_with("  a")).collect();
+    assert_eq!(table.len(), 46, "{out}");
+    assert!(table.iter().any(|l| l.contains("m1*ky1^2")), "{out}");
+    assert!(
+        !table.iter().any(|l| l.contains("Ixx") || l.contains("Izz")),
+        "{out}"
+    );
+    let m11 = out.lines().find(|l| l.starts_with("M11 = ")).expect("M11");
+    assert!(m11.contains(" + a5*sin(q2)^2*q3^2"), "{m11}");
+    let o = dyngen(&[f.to_str().unwrap(), "--entry", "M11", "--physical"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let m11 = out.lines().find(|l| l.starts_with("M11 = ")).expect("M11");
+    assert!(
+        m11.contains(" + (m3 + m4 + m5 + m6)*sin(q2)^2*q3^2"),
+        "{m11}"
+    );
+    assert!(m11.contains("m1*ky1^2"), "{m11}");
+}

@@ -4,7 +4,7 @@
 //! `session::with_symbolica_for` gives up on overlong work while keeping the lock until
 //! the worker has ended.
 //!
-//! Symbolica is built for the target here, unoptimised, so the models are small.
+//! Symbolica is built for the target here (optimised, as `[profile.*.package.symbolica]` says); the models are kept small.
 //! Run with `cargo test -p dyngen --features symbolic --test symbolic_threads` (in CI).
 
 use dyngen::symbolic::{self, session, Budget, Derivation, DeriveError};
