@@ -39,21 +39,20 @@ pub struct Planar2RParams {
 impl Planar2RParams {
     /// Builds the parameters from values in the order of `PARAMETER_NAMES`.
     pub fn from_values(values: [f64; 13usize]) -> Self {
-        let [l1, m1, d1, Ixx1, Iyy1, Izz1, l2, m2, d2, Ixx2, Iyy2, Izz2, g0] = values;
         Self {
-            l1,
-            m1,
-            d1,
-            Ixx1,
-            Iyy1,
-            Izz1,
-            l2,
-            m2,
-            d2,
-            Ixx2,
-            Iyy2,
-            Izz2,
-            g0,
+            l1: values[0usize],
+            m1: values[1usize],
+            d1: values[2usize],
+            Ixx1: values[3usize],
+            Iyy1: values[4usize],
+            Izz1: values[5usize],
+            l2: values[6usize],
+            m2: values[7usize],
+            d2: values[8usize],
+            Ixx2: values[9usize],
+            Iyy2: values[10usize],
+            Izz2: values[11usize],
+            g0: values[12usize],
         }
     }
     /// The values in the order of `PARAMETER_NAMES`.
@@ -166,10 +165,43 @@ impl Planar2R {
     /// `(mul, add)` of the emitted code; plus one `sin_cos` per revolute joint.
     pub const OPERATION_COUNTS: [(&'static str, usize, usize, usize, usize); 5] = [
         ("mass_matrix", 4usize, 3usize, 2usize, 2usize),
-        ("coriolis_matrix", 8usize, 1usize, 5usize, 1usize),
+        ("coriolis_matrix", 8usize, 1usize, 4usize, 2usize),
         ("coriolis_vector", 10usize, 1usize, 6usize, 2usize),
         ("gravity", 9usize, 3usize, 4usize, 2usize),
         ("inverse_dynamics", 30usize, 13usize, 15usize, 11usize),
+    ];
+    /// Operation counts per generated function, `(name, expanded, emitted)`, each
+    /// `[multiplications, additions, divisions, sin_cos calls]`: `expanded` evaluates
+    /// the expanded entries term by term, `emitted` is the generated code after
+    /// common subexpressions (negations count as additions; friction terms are
+    /// counted term by term).
+    pub const OPERATIONS: [(&'static str, [usize; 4], [usize; 4]); 6usize] = [
+        (
+            "mass_matrix",
+            [4usize, 3usize, 0usize, 1usize],
+            [2usize, 2usize, 0usize, 1usize],
+        ),
+        (
+            "coriolis_matrix",
+            [8usize, 1usize, 0usize, 1usize],
+            [4usize, 2usize, 0usize, 1usize],
+        ),
+        (
+            "coriolis_vector",
+            [10usize, 1usize, 0usize, 1usize],
+            [6usize, 2usize, 0usize, 1usize],
+        ),
+        ("gravity", [9usize, 3usize, 0usize, 2usize], [4usize, 2usize, 0usize, 2usize]),
+        (
+            "inverse_dynamics",
+            [30usize, 13usize, 0usize, 2usize],
+            [15usize, 11usize, 0usize, 2usize],
+        ),
+        (
+            "regressor",
+            [15usize, 7usize, 0usize, 2usize],
+            [8usize, 7usize, 0usize, 2usize],
+        ),
     ];
     /// Number of `sin_cos` evaluations (one per revolute joint).
     pub const SIN_COS_CALLS: usize = 2usize;
@@ -313,7 +345,7 @@ impl Planar2R {
         let (mut w0, mut w1, mut w2, mut w3, mut w4): (T, T, T, T, T);
         let mut o = [T::zero(); 4usize];
         w0 = s2 * a2;
-        o[1] = (-::dyngen::nalgebra::convert::<f64, T>(1.0)) * w0;
+        o[1] = -w0;
         o[0] = qd2 * o[1];
         o[2] = qd1 + qd2;
         o[1] = o[1] * o[2];

@@ -351,3 +351,118 @@ fn the_gyration_showcase() {
     );
     assert!(m11.contains("m1*ky1^2"), "{m11}");
 }
+
+/// `*`, `+` and `-` operators in a token stream (a `-` directly before a path is the
+/// sign of a constant, `(-convert(2.5))`, which the compiler folds: not counted).
+fn count_ops(ts: proc_macro2::TokenStream, mul: &mut usize, add: &mut usize) {
+    use proc_macro2::{Spacing, TokenTree};
+    let trees: Vec<TokenTree> = ts.into_iter().collect();
+    for (i, t) in trees.iter().enumerate() {
+        match t {
+            TokenTree::Group(g) => count_ops(g.stream(), mul, add),
+            TokenTree::Punct(p) if p.spacing() == Spacing::Alone || p.as_char() == '-' => {
+                let next_is_path =
+                    matches!(trees.get(i + 1), Some(TokenTree::Punct(n)) if n.as_char() == ':');
+                let next_is_arrow = matches!(trees.get(i + 1), Some(TokenTree::Punct(n)) if n.as_char() == '>' || n.as_char() == '=');
+                match p.as_char() {
+                    '*' => *mul += 1,
+                    '+' => *add += 1,
+                    '-' if !next_is_path && !next_is_arrow => *add += 1,
+                    _ => {}
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The emitted operation counts (`OPERATIONS`, `OPERATION_COUNTS`) are the operators
+/// actually written in each function's body, for the 2R and the Stanford arm.
+#[test]
+fn operation_counts_match_the_emitted_code() {
+    for file in ["planar2r.dyn", "stanford.dyn"] {
+        let dir = harness::fixture_dir("cli-counts");
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join(file.replace(".dyn", ".rs"));
+        let o = dyngen(&[example(file).to_str().unwrap(), "--emit-rs", f_str(&out)]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let parsed: syn::File = syn::parse_file(&text).expect("the file parses");
+        let mut bodies = std::collections::HashMap::new();
+        let mut table: Option<syn::Expr> = None;
+        let mut old_table: Option<syn::Expr> = None;
+        for item in &parsed.items {
+            let syn::Item::Impl(imp) = item else { continue };
+            if imp.trait_.is_some() {
+                continue;
+            }
+            for it in &imp.items {
+                match it {
+                    syn::ImplItem::Fn(f) => {
+                        bodies.insert(f.sig.ident.to_string(), f.block.clone());
+                    }
+                    syn::ImplItem::Const(c) if c.ident == "OPERATIONS" => {
+                        table = Some(c.expr.clone())
+                    }
+                    syn::ImplItem::Const(c) if c.ident == "OPERATION_COUNTS" => {
+                        old_table = Some(c.expr.clone())
+                    }
+                    _ => {}
+                }
+            }
+        }
+        let int = |e: &syn::Expr| -> usize {
+            let syn::Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Int(i),
+                ..
+            }) = e
+            else {
+                panic!("not an integer")
+            };
+            i.base10_parse().unwrap()
+        };
+        let syn::Expr::Array(rows) = table.expect("OPERATIONS") else {
+            panic!("array")
+        };
+        let mut names = Vec::new();
+        for row in &rows.elems {
+            let syn::Expr::Tuple(t) = row else {
+                panic!("tuple")
+            };
+            let syn::Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Str(name),
+                ..
+            }) = &t.elems[0]
+            else {
+                panic!("name")
+            };
+            let name = name.value();
+            let syn::Expr::Array(emitted) = &t.elems[2] else {
+                panic!("emitted")
+            };
+            let e: Vec<usize> = emitted.elems.iter().map(int).collect();
+            let body = bodies.get(&name).unwrap_or_else(|| panic!("no fn {name}"));
+            let (mut mul, mut add) = (0, 0);
+            count_ops(quote::quote!(#body), &mut mul, &mut add);
+            assert_eq!(
+                (mul, add),
+                (e[0], e[1]),
+                "{file}: {name}: operators in the body vs OPERATIONS"
+            );
+            let calls = quote::quote!(#body).to_string().matches("sin_cos").count();
+            assert_eq!(calls, e[3], "{file}: {name}: sin_cos calls");
+            names.push((name, e));
+        }
+        assert!(names.len() >= 5, "{names:?}");
+        // OPERATION_COUNTS repeats the multiplications and additions.
+        let syn::Expr::Array(old) = old_table.expect("OPERATION_COUNTS") else {
+            panic!("array")
+        };
+        for (row, (name, e)) in old.elems.iter().zip(&names) {
+            let syn::Expr::Tuple(t) = row else {
+                panic!("tuple")
+            };
+            assert_eq!((int(&t.elems[3]), int(&t.elems[4])), (e[0], e[1]), "{name}");
+        }
+    }
+}

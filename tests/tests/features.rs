@@ -180,3 +180,42 @@ fn numeric_lengths_give_the_base_parameter_count() {
     // And the symbolic arm keeps them apart: the textbook's five.
     assert_eq!(robots::Planar2R::K, 5);
 }
+
+/// Parameter names that are also names in scope where the macro expands: a user's
+/// constant, a prelude variant (`None`), the robot's own name. The generated code
+/// never binds a parameter name in a pattern, so these still build and are right.
+mod names_in_scope {
+    #![allow(non_upper_case_globals, dead_code)]
+    use super::*;
+
+    const l1: f64 = 123.0;
+
+    dynamics! {
+        robot Clash {
+            gravity: [0, 0, -g0],
+            joints: [
+                revolute { theta: q1, d: 0, a: l1, alpha: 90deg },
+                revolute { theta: q2, d: None, a: Clash, alpha: 0 },
+            ],
+        }
+    }
+
+    #[test]
+    fn parameters_named_like_items_in_scope() {
+        for name in ["l1", "None", "Clash"] {
+            assert!(
+                Clash::PARAMETER_NAMES.contains(&name),
+                "{:?}",
+                Clash::PARAMETER_NAMES
+            );
+        }
+        let values = random(&Clash::PARAMETER_NAMES, 5);
+        let p = ClashParams::from_values(values.clone().try_into().expect("length"));
+        assert_eq!(p.values().to_vec(), values);
+        let w = against_numeric::<Clash, 2, { Clash::K }>(&p, 40, 5, (0.0, 0.0));
+        assert!(
+            w.mass <= 1e-10 && w.gravity <= 1e-10 && w.coriolis <= 1e-10 && w.tau <= 1e-10,
+            "{w:?}"
+        );
+    }
+}

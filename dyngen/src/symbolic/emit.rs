@@ -557,6 +557,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
 
     // Parameter struct.
     let fields: Vec<Ident> = d.params.iter().map(|p| format_ident!("{}", p)).collect();
+    let field_index: Vec<usize> = (0..d.params.len()).collect();
     let param_names: Vec<&String> = d.params.iter().collect();
     let np = d.params.len();
 
@@ -929,6 +930,93 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     } else {
         (n * n, n * n + n)
     };
+    // The richer table: [mul, add, div, sin_cos] expanded and emitted, per function.
+    // sin_cos: the joints whose sine or cosine the function's program reads (the
+    // prologue evaluates exactly those).
+    let sincos_of = |prog: &Program| -> usize {
+        let mut joints = BTreeSet::new();
+        for ins in &prog.instrs {
+            let mut look = |s: &Slot| {
+                if let Slot::Var(v) = s {
+                    if *v < 2 * n {
+                        joints.insert(v % n);
+                    }
+                }
+            };
+            match &ins.op {
+                Op::Add(v) | Op::Mul(v) => v.iter().for_each(&mut look),
+                Op::Pow(a, _) | Op::Neg(a) | Op::Assign(a) => look(a),
+                Op::Sub(a, b) => {
+                    look(a);
+                    look(b);
+                }
+            }
+        }
+        joints.len()
+    };
+    let friction_counts = {
+        let (m, a) = naive_counts(&d.friction);
+        let entries = d.friction.iter().filter(|f| !f.terms.is_empty()).count();
+        (m, a + entries)
+    };
+    let mut full_rows: Vec<(&str, (usize, usize), &Program, (usize, usize))> = vec![
+        ("mass_matrix", naive_counts(&d.mass), &pr.mass, (0, 0)),
+        (
+            "coriolis_matrix",
+            naive_counts(&d.coriolis),
+            &pr.coriolis,
+            (0, 0),
+        ),
+        (
+            "coriolis_vector",
+            naive_counts(&d.coriolis_vector),
+            &pr.coriolis_vector,
+            (0, 0),
+        ),
+        ("gravity", naive_counts(&d.gravity), &pr.gravity, (0, 0)),
+        (
+            "inverse_dynamics",
+            naive_counts(&d.tau),
+            &pr.inverse_dynamics,
+            if pr.inverse_dynamics_direct {
+                friction_counts
+            } else {
+                tau_extra
+            },
+        ),
+    ];
+    if let Some(reg) = &pr.regressor {
+        // Expanded: every entry Y_ik = ∂τ_i/∂a_k term by term.
+        let a0 = d.a_start();
+        let mut entries: HashMap<(usize, usize), Vec<Term>> = HashMap::new();
+        for (i, p) in d.tau.iter().enumerate() {
+            for t in &p.terms {
+                let Some(&(av, _)) = t.vars.iter().find(|(v, _)| *v >= a0) else {
+                    continue;
+                };
+                let vars = t.vars.iter().filter(|(v, _)| *v < a0).copied().collect();
+                entries.entry((i, av)).or_default().push(Term {
+                    coeff: t.coeff,
+                    vars,
+                });
+            }
+        }
+        let y: Vec<PolyData> = entries
+            .into_values()
+            .map(|terms| PolyData { terms })
+            .collect();
+        full_rows.push(("regressor", naive_counts(&y), reg, friction_counts));
+    }
+    let full_table: Vec<TokenStream> = full_rows
+        .iter()
+        .map(|(name, (bm, ba), prog, (em, ea))| {
+            let c = prog.counts();
+            let sc = sincos_of(prog);
+            let (am, aa, ad) = (c.mul + em, c.add + ea, c.div);
+            quote!((#name, [#bm, #ba, 0usize, #sc], [#am, #aa, #ad, #sc]))
+        })
+        .collect();
+    let n_full = full_table.len();
     let op_rows: Vec<TokenStream> = [
         (
             "mass_matrix",
@@ -1028,8 +1116,10 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         impl #params {
             /// Builds the parameters from values in the order of `PARAMETER_NAMES`.
             pub fn from_values(values: [f64; #np]) -> Self {
-                let [#(#fields),*] = values;
-                Self { #(#fields),* }
+                // Indexed, not a `let [..] = values` pattern: a parameter named like a
+                // constant or unit struct in scope (`None`, a user's `const`) would
+                // turn that pattern refutable.
+                Self { #(#fields: values[#field_index]),* }
             }
             /// The values in the order of `PARAMETER_NAMES`.
             pub fn values(&self) -> [f64; #np] {
@@ -1070,6 +1160,12 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             /// `(name, mul, add)` of the expanded entries evaluated term by term, then
             /// `(mul, add)` of the emitted code; plus one `sin_cos` per revolute joint.
             pub const OPERATION_COUNTS: [(&'static str, usize, usize, usize, usize); 5] = [#(#op_rows),*];
+            /// Operation counts per generated function, `(name, expanded, emitted)`, each
+            /// `[multiplications, additions, divisions, sin_cos calls]`: `expanded` evaluates
+            /// the expanded entries term by term, `emitted` is the generated code after
+            /// common subexpressions (negations count as additions; friction terms are
+            /// counted term by term).
+            pub const OPERATIONS: [(&'static str, [usize; 4], [usize; 4]); #n_full] = [#(#full_table),*];
             /// Number of `sin_cos` evaluations (one per revolute joint).
             pub const SIN_COS_CALLS: usize = #sincos;
             /// M(q) entry by entry (row-major), in the a_k and sin/cos of the joint angles

@@ -65,6 +65,8 @@ pub struct Counts {
     pub add: usize,
     /// Multiplications (integer powers counted as repeated products).
     pub mul: usize,
+    /// Divisions (negative integer powers).
+    pub div: usize,
 }
 
 impl Program {
@@ -75,7 +77,12 @@ impl Program {
             match &i.op {
                 Op::Add(v) => c.add += v.len().saturating_sub(1),
                 Op::Mul(v) => c.mul += v.len().saturating_sub(1),
-                Op::Pow(_, e) => c.mul += (e.unsigned_abs() as usize).saturating_sub(1),
+                Op::Pow(_, e) => {
+                    c.mul += (e.unsigned_abs() as usize).saturating_sub(1);
+                    if *e < 0 {
+                        c.div += 1;
+                    }
+                }
                 Op::Sub(..) | Op::Neg(_) => c.add += 1,
                 Op::Assign(_) => {}
             }
@@ -144,11 +151,46 @@ pub fn program(l: &Layout, outputs: &[Poly]) -> Result<Program, DeriveError> {
                 )))
             }
         };
-        instrs.push(Instr { out, op });
+        push_normalised(&mut instrs, out, op);
     }
     Ok(Program {
         instrs,
         temps: exported.temporary_count,
         outputs: exported.output_count,
     })
+}
+
+/// Appends `out = op`, with a factor −1 of a product written as a negation (Symbolica
+/// exports −x as (−1)·x): `out = −x`, or `out = x·y…; out = −out`. A negation is
+/// counted as an addition, so a product's count is its real multiplications.
+fn push_normalised(instrs: &mut Vec<Instr>, out: Slot, op: Op) {
+    if let Op::Mul(v) = &op {
+        if let Some(k) = v.iter().position(|s| *s == Slot::Const(-1.0)) {
+            let mut rest = v.clone();
+            rest.remove(k);
+            match rest.len() {
+                0 => {}
+                1 => {
+                    let x = rest.pop().expect("one factor");
+                    instrs.push(Instr {
+                        out,
+                        op: Op::Neg(x),
+                    });
+                    return;
+                }
+                _ => {
+                    instrs.push(Instr {
+                        out: out.clone(),
+                        op: Op::Mul(rest),
+                    });
+                    instrs.push(Instr {
+                        out: out.clone(),
+                        op: Op::Neg(out),
+                    });
+                    return;
+                }
+            }
+        }
+    }
+    instrs.push(Instr { out, op });
 }
