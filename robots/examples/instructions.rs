@@ -1,0 +1,59 @@
+//! Instructions per call of the generated Stanford functions, for callgrind:
+//!
+//! ```sh
+//! cargo build --release -p robots --example instructions
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instructions inverse_dynamics 0
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instructions inverse_dynamics 100000
+//! ```
+//!
+//! The difference of the two totals ("Collected : …"), divided by the number of calls,
+//! is the cost of one call (sin/cos included); `robots/benches/instructions.sh` does
+//! this for every function. The states are a fixed ring of 64, as in the benchmark.
+
+use dyngen::nalgebra::SVector;
+use robots::stanford::{rtb_params, Stanford};
+use std::hint::black_box;
+
+type V = SVector<f64, 6>;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let (Some(function), Some(calls)) = (args.get(1), args.get(2)) else {
+        eprintln!("usage: instructions <function> <calls>");
+        std::process::exit(2);
+    };
+    let calls: usize = calls.parse().expect("a number of calls");
+    let a = Stanford::coefficients(&rtb_params());
+    // A deterministic ring of states (xorshift), the same in both runs.
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let states: Vec<(V, V, V)> = (0..64)
+        .map(|_| {
+            let q = V::from_fn(|_, _| 3.0 * next());
+            let qd = V::from_fn(|_, _| 2.0 * next());
+            let qdd = V::from_fn(|_, _| 5.0 * next());
+            (q, qd, qdd)
+        })
+        .collect();
+    let mut sink = 0.0;
+    for i in 0..calls {
+        let (q, qd, qdd) = black_box(&states[i % 64]);
+        sink += match function.as_str() {
+            "inverse_dynamics" => Stanford::inverse_dynamics(q, qd, qdd, &a)[0],
+            "mass_matrix" => Stanford::mass_matrix(q, &a)[(0, 0)],
+            "gravity" => Stanford::gravity(q, &a)[1],
+            "coriolis_vector" => Stanford::coriolis_vector(q, qd, &a)[0],
+            "sin_cos" => dyngen::trig::sin_cos(q[0]).0,
+            other => {
+                eprintln!("unknown function {other}");
+                std::process::exit(2);
+            }
+        };
+    }
+    black_box(sink);
+}
