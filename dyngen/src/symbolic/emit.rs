@@ -544,6 +544,15 @@ pub fn tail_name(t: &TailVar) -> String {
 
 /// All generated items.
 pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
+    let lap_start = std::time::Instant::now();
+    let lap = |what: &str| {
+        if std::env::var_os("DYNGEN_TIMING").is_some() {
+            eprintln!(
+                "dyngen:   emit, {what}: {:.3} s",
+                lap_start.elapsed().as_secs_f64()
+            );
+        }
+    };
     let n = d.n();
     let k = d.k();
     let a_start = d.a_start();
@@ -626,73 +635,77 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         })
         .collect();
 
-    // mass_matrix
-    let mut mb = Body::new(&vi);
-    let m_entries: Vec<TokenStream> = (0..n * n)
-        .map(|idx| {
-            let (i, j) = (idx / n, idx % n);
-            if j < i {
-                quote!()
-            } else {
-                mb.linear(&d.mass[idx], a_start)
-            }
-        })
-        .collect();
-    let m_entries = symmetric(n, m_entries, &mut mb);
-    let mass_body = finish(d, mb, &["q", "a"], matrix(n, &m_entries));
-
-    // gravity
-    let mut gb = Body::new(&vi);
-    let g_entries: Vec<TokenStream> = d.gravity.iter().map(|p| gb.linear(p, a_start)).collect();
-    let gravity_body = finish(d, gb, &["q", "a"], vector(&g_entries));
-
-    // coriolis matrix and vector
-    let mut ccb = Body::new(&vi);
-    let c_entries: Vec<TokenStream> = d.coriolis.iter().map(|p| ccb.linear(p, a_start)).collect();
-    let coriolis_body = finish(d, ccb, &["q", "qd", "a"], matrix(n, &c_entries));
-    let mut cvb = Body::new(&vi);
-    let cv_entries: Vec<TokenStream> = d
-        .coriolis_vector
-        .iter()
-        .map(|p| cvb.linear(p, a_start))
-        .collect();
-    let cvec_body = finish(d, cvb, &["q", "qd", "a"], vector(&cv_entries));
-
-    // inverse dynamics: τ = M q̈ + c + g + friction, sharing subexpressions across all.
-    let mut ib = Body::new(&vi);
-    let mut m_ids = vec![quote!(T::zero()); n * n];
-    for i in 0..n {
-        for j in i..n {
-            let e = ib.linear(&d.mass[i * n + j], a_start);
-            let id = ib.bind(e);
-            m_ids[i * n + j] = id.clone();
-            m_ids[j * n + i] = id;
-        }
-    }
-    let mut tau = Vec::new();
-    for i in 0..n {
-        let c = ib.linear(&d.coriolis_vector[i], a_start);
-        let g = ib.linear(&d.gravity[i], a_start);
-        let mut sum = quote!(#c + #g);
-        if !d.friction[i].terms.is_empty() {
-            let f = ib.linear(&d.friction[i], a_start);
-            sum = quote!(#sum + #f);
-        }
-        for j in 0..n {
-            let m = &m_ids[i * n + j];
-            let qdd = format_ident!("qdd{}", j + 1);
-            ib.used.insert(4 * n + j);
-            sum = quote!(#sum + #m * #qdd);
-        }
-        tau.push(sum);
-    }
-    let id_body = finish(d, ib, &["q", "qd", "qdd", "a"], vector(&tau));
-
-    // The optimised programs (Symbolica's evaluator) replace the monomial-CSE bodies
-    // unless DYNGEN_EMITTER=monomial asks for those (kept for comparison).
+    // The optimised programs (Symbolica's evaluator, Newton–Euler) replace the
+    // monomial-CSE bodies unless DYNGEN_EMITTER=monomial asks for those (kept for
+    // comparison; not built otherwise, they cost seconds for a 7-joint arm).
     let monomial = std::env::var("DYNGEN_EMITTER").is_ok_and(|v| v == "monomial");
-    let (mass_body, gravity_body, coriolis_body, cvec_body, id_body) = if monomial {
+    let monomial_bodies = || {
+        // mass_matrix
+        let mut mb = Body::new(&vi);
+        let m_entries: Vec<TokenStream> = (0..n * n)
+            .map(|idx| {
+                let (i, j) = (idx / n, idx % n);
+                if j < i {
+                    quote!()
+                } else {
+                    mb.linear(&d.mass[idx], a_start)
+                }
+            })
+            .collect();
+        let m_entries = symmetric(n, m_entries, &mut mb);
+        let mass_body = finish(d, mb, &["q", "a"], matrix(n, &m_entries));
+
+        // gravity
+        let mut gb = Body::new(&vi);
+        let g_entries: Vec<TokenStream> = d.gravity.iter().map(|p| gb.linear(p, a_start)).collect();
+        let gravity_body = finish(d, gb, &["q", "a"], vector(&g_entries));
+
+        // coriolis matrix and vector
+        let mut ccb = Body::new(&vi);
+        let c_entries: Vec<TokenStream> =
+            d.coriolis.iter().map(|p| ccb.linear(p, a_start)).collect();
+        let coriolis_body = finish(d, ccb, &["q", "qd", "a"], matrix(n, &c_entries));
+        let mut cvb = Body::new(&vi);
+        let cv_entries: Vec<TokenStream> = d
+            .coriolis_vector
+            .iter()
+            .map(|p| cvb.linear(p, a_start))
+            .collect();
+        let cvec_body = finish(d, cvb, &["q", "qd", "a"], vector(&cv_entries));
+
+        // inverse dynamics: τ = M q̈ + c + g + friction, sharing subexpressions across all.
+        let mut ib = Body::new(&vi);
+        let mut m_ids = vec![quote!(T::zero()); n * n];
+        for i in 0..n {
+            for j in i..n {
+                let e = ib.linear(&d.mass[i * n + j], a_start);
+                let id = ib.bind(e);
+                m_ids[i * n + j] = id.clone();
+                m_ids[j * n + i] = id;
+            }
+        }
+        let mut tau = Vec::new();
+        for i in 0..n {
+            let c = ib.linear(&d.coriolis_vector[i], a_start);
+            let g = ib.linear(&d.gravity[i], a_start);
+            let mut sum = quote!(#c + #g);
+            if !d.friction[i].terms.is_empty() {
+                let f = ib.linear(&d.friction[i], a_start);
+                sum = quote!(#sum + #f);
+            }
+            for j in 0..n {
+                let m = &m_ids[i * n + j];
+                let qdd = format_ident!("qdd{}", j + 1);
+                ib.used.insert(4 * n + j);
+                sum = quote!(#sum + #m * #qdd);
+            }
+            tau.push(sum);
+        }
+        let id_body = finish(d, ib, &["q", "qd", "qdd", "a"], vector(&tau));
         (mass_body, gravity_body, coriolis_body, cvec_body, id_body)
+    };
+    let (mass_body, gravity_body, coriolis_body, cvec_body, id_body) = if monomial {
+        monomial_bodies()
     } else {
         let pr = &d.programs;
         (
@@ -800,6 +813,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             .collect();
         quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
     };
+    lap("function bodies");
     let regressor_body = match &d.programs.regressor {
         Some(prog) if !monomial => program_body(d, prog, &["q", "qd", "qdd"], |o, used| {
             // o = Y without friction, row-major; friction terms F·q̇_i, F·sign q̇_i are
@@ -897,23 +911,32 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     let nn = n * n;
     // The formulas for people: collected by a_k, angle sums folded (`readable`).
     use super::readable;
-    let m_text: Vec<String> = d.mass.iter().map(|p| readable::text(d, p)).collect();
-    let c_text: Vec<String> = d
-        .coriolis_vector
-        .iter()
-        .map(|p| readable::text(d, p))
-        .collect();
-    let g_text: Vec<String> = d.gravity.iter().map(|p| readable::text(d, p)).collect();
-    let cm_text: Vec<String> = d.coriolis.iter().map(|p| readable::text(d, p)).collect();
-    let cm_latex: Vec<String> = d.coriolis.iter().map(|p| readable::latex(d, p)).collect();
+    lap("regressor and energies");
+    // Each entry's readable form once, rendered as text and as LaTeX; symmetric M
+    // entries are formatted once.
+    let both = |ps: &[PolyData], symmetric: bool| -> (Vec<String>, Vec<String>) {
+        let mut out: Vec<(String, String)> = Vec::with_capacity(ps.len());
+        for (i, p) in ps.iter().enumerate() {
+            let (r, c) = (i / n, i % n);
+            if symmetric && c < r {
+                let t = out[c * n + r].clone();
+                out.push(t);
+                continue;
+            }
+            let rd = readable::readable(d, p);
+            out.push((
+                readable::render(d, &rd, readable::Style::Text),
+                readable::render(d, &rd, readable::Style::Latex),
+            ));
+        }
+        out.into_iter().unzip()
+    };
+    let (m_text, m_latex) = both(&d.mass, true);
+    let (c_text, c_latex) = both(&d.coriolis_vector, false);
+    let (g_text, g_latex) = both(&d.gravity, false);
+    let (cm_text, cm_latex) = both(&d.coriolis, false);
     let k_dyn = d.k_dynamics;
-    let m_latex: Vec<String> = d.mass.iter().map(|p| readable::latex(d, p)).collect();
-    let c_latex: Vec<String> = d
-        .coriolis_vector
-        .iter()
-        .map(|p| readable::latex(d, p))
-        .collect();
-    let g_latex: Vec<String> = d.gravity.iter().map(|p| readable::latex(d, p)).collect();
+    lap("formulas (text and LaTeX)");
     let coeff_latex: Vec<String> = d
         .coefficients
         .iter()
