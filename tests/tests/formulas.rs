@@ -418,3 +418,287 @@ fn printed_coefficient_definitions_agree_with_coefficients() {
     eprintln!("Stanford: printed coefficient definitions vs coefficients(), worst {w:e}");
     assert!(w < 1e-14, "Stanford: {w:e}");
 }
+
+/// A recursive-descent evaluator of the LaTeX the printer writes for the entries of
+/// M, C, c and g: `a_{k}`, `q_{i}`, `\dot q_{i}`, numbers, `\frac{n}{d}`, `\,`
+/// (product), `\left( … \right)`, `^{n}`, `\sin`/`\cos` (with `^{n}`) of `q_{i}` or of
+/// `(…)`, where a space inside the argument is a product (`\cos(2 q_{4})`).
+struct Tex<'a> {
+    s: &'a [u8],
+    i: usize,
+    q: &'a [f64],
+    qd: &'a [f64],
+    a: &'a [f64],
+}
+
+impl Tex<'_> {
+    fn run(text: &str, q: &[f64], qd: &[f64], a: &[f64]) -> f64 {
+        let mut t = Tex {
+            s: text.as_bytes(),
+            i: 0,
+            q,
+            qd,
+            a,
+        };
+        let v = t.sum().unwrap_or_else(|e| panic!("{e} in `{text}`"));
+        t.ws();
+        assert_eq!(t.i, t.s.len(), "trailing LaTeX at {} in `{text}`", t.i);
+        v
+    }
+    fn ws(&mut self) {
+        while self.i < self.s.len() && self.s[self.i] == b' ' {
+            self.i += 1;
+        }
+    }
+    fn lit(&mut self, l: &str) -> bool {
+        self.ws();
+        if self.s[self.i..].starts_with(l.as_bytes()) {
+            self.i += l.len();
+            true
+        } else {
+            false
+        }
+    }
+    fn braced_int(&mut self) -> Result<usize, String> {
+        if !self.lit("{") {
+            return Err(format!("expected {{ at {}", self.i));
+        }
+        let start = self.i;
+        while self.s[self.i].is_ascii_digit() {
+            self.i += 1;
+        }
+        let n = std::str::from_utf8(&self.s[start..self.i])
+            .unwrap()
+            .parse()
+            .map_err(|e| format!("{e}"))?;
+        if !self.lit("}") {
+            return Err(format!("expected }} at {}", self.i));
+        }
+        Ok(n)
+    }
+    fn sum(&mut self) -> Result<f64, String> {
+        let mut v = if self.lit("-") {
+            -self.product()?
+        } else {
+            self.product()?
+        };
+        loop {
+            if self.lit("+") {
+                v += self.product()?;
+            } else if self.lit("-") {
+                v -= self.product()?;
+            } else {
+                return Ok(v);
+            }
+        }
+    }
+    fn product(&mut self) -> Result<f64, String> {
+        let mut v = self.power()?;
+        while self.lit("\\,") {
+            v *= self.power()?;
+        }
+        Ok(v)
+    }
+    fn power(&mut self) -> Result<f64, String> {
+        let v = self.atom()?;
+        if self.lit("^") {
+            let n = self.braced_int()?;
+            return Ok(v.powi(n as i32));
+        }
+        Ok(v)
+    }
+    fn index(&mut self, v: &[f64]) -> Result<f64, String> {
+        if !self.lit("_") {
+            return Err(format!("expected _ at {}", self.i));
+        }
+        let k = self.braced_int()?;
+        v.get(k - 1)
+            .copied()
+            .ok_or(format!("index {k} out of range"))
+    }
+    fn atom(&mut self) -> Result<f64, String> {
+        self.ws();
+        if self.lit("\\left(") {
+            let v = self.sum()?;
+            return if self.lit("\\right)") {
+                Ok(v)
+            } else {
+                Err(format!("expected \\right) at {}", self.i))
+            };
+        }
+        if self.lit("\\frac{") {
+            let n = self.sum()?;
+            if !self.lit("}{") {
+                return Err(format!("expected }}{{ at {}", self.i));
+            }
+            let d = self.sum()?;
+            if !self.lit("}") {
+                return Err(format!("expected }} at {}", self.i));
+            }
+            return Ok(n / d);
+        }
+        if self.lit("\\dot q") {
+            let qd = self.qd;
+            return self.index(qd);
+        }
+        for (name, f) in [("\\sin", f64::sin as fn(f64) -> f64), ("\\cos", f64::cos)] {
+            if self.lit(name) {
+                let p = if self.lit("^") {
+                    self.braced_int()? as i32
+                } else {
+                    1
+                };
+                let x = if self.lit("(") {
+                    // A sum of terms, each a product written with spaces.
+                    let mut x = 0.0;
+                    let mut sign = 1.0;
+                    loop {
+                        let mut t = sign;
+                        loop {
+                            self.ws();
+                            if self.s[self.i].is_ascii_digit() {
+                                t *= self.number()?;
+                            } else if self.lit("q") {
+                                let q = self.q;
+                                t *= self.index(q)?;
+                            } else {
+                                break;
+                            }
+                        }
+                        x += t;
+                        if self.lit("+") {
+                            sign = 1.0;
+                        } else if self.lit("-") {
+                            sign = -1.0;
+                        } else {
+                            break;
+                        }
+                    }
+                    if !self.lit(")") {
+                        return Err(format!("expected ) at {}", self.i));
+                    }
+                    x
+                } else if self.lit("q") {
+                    let q = self.q;
+                    self.index(q)?
+                } else {
+                    return Err(format!("expected an angle at {}", self.i));
+                };
+                return Ok(f(x).powi(p));
+            }
+        }
+        if self.lit("a") {
+            let a = self.a;
+            return self.index(a);
+        }
+        if self.lit("q") {
+            let q = self.q;
+            return self.index(q);
+        }
+        if self.i < self.s.len() && self.s[self.i].is_ascii_digit() {
+            return self.number();
+        }
+        Err(format!("unexpected LaTeX at {}", self.i))
+    }
+    fn number(&mut self) -> Result<f64, String> {
+        let start = self.i;
+        while self.i < self.s.len() && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.') {
+            self.i += 1;
+        }
+        std::str::from_utf8(&self.s[start..self.i])
+            .unwrap()
+            .parse()
+            .map_err(|e| format!("{e}"))
+    }
+}
+
+/// Every LaTeX entry of M, C, c and g, evaluated, against the generated functions.
+#[allow(clippy::type_complexity)]
+fn latex_agree<const N: usize, const K: usize>(
+    tex: (&[&str], &[&str], &[&str], &[&str]),
+    mass: fn(&SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
+    cmat: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
+    cvec: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
+    grav: fn(&SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
+    seed: u64,
+) -> f64 {
+    let (mt, ct, cvt, gt) = tex;
+    let mut rng = Rng(seed);
+    let mut worst = 0.0f64;
+    for _ in 0..20 {
+        let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
+        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let (qs, qds, as_) = (q.as_slice(), qd.as_slice(), a.as_slice());
+        let ev =
+            |ts: &[&str]| -> Vec<f64> { ts.iter().map(|t| Tex::run(t, qs, qds, as_)).collect() };
+        let row_major =
+            |m: SMatrix<f64, N, N>| -> Vec<f64> { (0..N * N).map(|x| m[(x / N, x % N)]).collect() };
+        worst = worst
+            .max(rel_err(&ev(mt), &row_major(mass(&q, &a)), 1e-300))
+            .max(rel_err(&ev(ct), &row_major(cmat(&q, &qd, &a)), 1e-300))
+            .max(rel_err(&ev(cvt), cvec(&q, &qd, &a).as_slice(), 1e-300))
+            .max(rel_err(&ev(gt), grav(&q, &a).as_slice(), 1e-300));
+    }
+    worst
+}
+
+#[test]
+fn printed_latex_agrees_with_generated_code() {
+    assert_eq!(
+        Tex::run(
+            "2\\,a_{2}\\,\\cos(q_{1}+q_{2})",
+            &[0.5, 0.25],
+            &[],
+            &[0.0, 3.0]
+        ),
+        6.0 * 0.75f64.cos()
+    );
+    assert_eq!(
+        Tex::run("\\frac{1}{2}\\,\\dot q_{1}^{2}", &[], &[3.0], &[]),
+        4.5
+    );
+    let w = latex_agree::<2, 5>(
+        (
+            &Planar2R::MASS_MATRIX_LATEX,
+            &Planar2R::CORIOLIS_MATRIX_LATEX,
+            &Planar2R::CORIOLIS_VECTOR_LATEX,
+            &Planar2R::GRAVITY_LATEX,
+        ),
+        Planar2R::mass_matrix,
+        Planar2R::coriolis_matrix,
+        Planar2R::coriolis_vector,
+        Planar2R::gravity,
+        21,
+    );
+    assert!(w < 1e-12, "Planar2R: {w:e}");
+    let w = latex_agree::<4, { Scara::K }>(
+        (
+            &Scara::MASS_MATRIX_LATEX,
+            &Scara::CORIOLIS_MATRIX_LATEX,
+            &Scara::CORIOLIS_VECTOR_LATEX,
+            &Scara::GRAVITY_LATEX,
+        ),
+        Scara::mass_matrix,
+        Scara::coriolis_matrix,
+        Scara::coriolis_vector,
+        Scara::gravity,
+        22,
+    );
+    assert!(w < 1e-12, "Scara: {w:e}");
+    let w = latex_agree::<6, { Stanford::K }>(
+        (
+            &Stanford::MASS_MATRIX_LATEX,
+            &Stanford::CORIOLIS_MATRIX_LATEX,
+            &Stanford::CORIOLIS_VECTOR_LATEX,
+            &Stanford::GRAVITY_LATEX,
+        ),
+        Stanford::mass_matrix,
+        Stanford::coriolis_matrix,
+        Stanford::coriolis_vector,
+        Stanford::gravity,
+        23,
+    );
+    eprintln!("Stanford: printed LaTeX vs generated, worst relative difference {w:e}");
+    assert!(w < 1e-12, "Stanford: {w:e}");
+}
