@@ -13,10 +13,14 @@
 //! and ±∞ go to the scalar's own `sin_cos`. Other scalar types (f32, dual numbers,
 //! intervals) always use their own `sin_cos`.
 
+#![allow(clippy::excessive_precision)]
+
 use core::any::Any;
 use nalgebra::RealField;
 
-const INVPIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+// fdlibm's constants, written with all the digits it publishes (each rounds to the
+// intended double).
+const INVPIO2: f64 = core::f64::consts::FRAC_2_PI;
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
 const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
 const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;

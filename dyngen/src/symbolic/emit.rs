@@ -982,7 +982,9 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         let entries = d.friction.iter().filter(|f| !f.terms.is_empty()).count();
         (m, a + entries)
     };
-    let mut full_rows: Vec<(&str, (usize, usize), &Program, (usize, usize))> = vec![
+    // (function, expanded (mul, add), emitted program, extra (mul, add) outside it)
+    type Row<'p> = (&'static str, (usize, usize), &'p Program, (usize, usize));
+    let mut full_rows: Vec<Row> = vec![
         ("mass_matrix", naive_counts(&d.mass), &pr.mass, (0, 0)),
         (
             "coriolis_matrix",
