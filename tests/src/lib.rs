@@ -282,8 +282,21 @@ pub fn energy_balance<R: Dynamics<N, K>, const N: usize, const K: usize>(
     h: f64,
     steps: usize,
 ) -> f64 {
+    energy_balance_scaled::<R, N, K>(params, q0, h, steps, SVector::repeat(1.0))
+}
+
+/// [`energy_balance`] with joint i's torque scaled by `scale_i` (M_ii(q₀) keeps every
+/// joint's acceleration of order 1 rad/s², so a fixed step integrates any arm).
+pub fn energy_balance_scaled<R: Dynamics<N, K>, const N: usize, const K: usize>(
+    params: &R::Params,
+    q0: SVector<f64, N>,
+    h: f64,
+    steps: usize,
+    scale: SVector<f64, N>,
+) -> f64 {
     let a = R::coefficients(params);
-    let torque = |t: f64| SVector::<f64, N>::from_fn(|i, _| 2.0 * (1.3 * t + i as f64).sin());
+    let torque =
+        |t: f64| SVector::<f64, N>::from_fn(|i, _| 2.0 * scale[i] * (1.3 * t + i as f64).sin());
     let acc = |q: &SVector<f64, N>, qd: &SVector<f64, N>, t: f64| {
         R::forward_dynamics(q, qd, &torque(t), &a).expect("M positive definite")
     };

@@ -82,7 +82,7 @@ fn modified_dh_base_friction_rotor() {
         );
         let ex = extended::<TiltedModified, 4, { TiltedModified::K }>(&p, 40, seed, (0.1, 0.6));
         assert!(
-            ex.forward_inverse < 1e-8 && ex.regressor < 1e-12 && ex.friction < 1e-12,
+            ex.forward_inverse < 1e-9 && ex.regressor < 1e-12 && ex.friction < 1e-12,
             "{ex:?}"
         );
         assert!(ex.kinetic < 1e-12 && ex.potential < 1e-11, "{ex:?}");
@@ -105,7 +105,7 @@ fn standard_dh_base_friction_rotor_expressions() {
         );
         let ex = extended::<TiltedStandard, 3, { TiltedStandard::K }>(&p, 40, seed, (0.1, 0.6));
         assert!(
-            ex.forward_inverse < 1e-8 && ex.regressor < 1e-12 && ex.friction < 1e-12,
+            ex.forward_inverse < 1e-9 && ex.regressor < 1e-12 && ex.friction < 1e-12,
             "{ex:?}"
         );
     }
@@ -217,5 +217,53 @@ mod names_in_scope {
             w.mass <= 1e-10 && w.gravity <= 1e-10 && w.coriolis <= 1e-10 && w.tau <= 1e-10,
             "{w:?}"
         );
+    }
+}
+
+dynamics! {
+    /// A tool offset (and a turned base): kept in `model()` for `numeric::tool_pose`.
+    robot WithTool {
+        base: [rotx(180deg), trans(0, 0, 1.2)],
+        tool: [trans(0, 0, 0.15), rotz(90deg)],
+        gravity: [0, 0, -g0],
+        joints: [
+            revolute { theta: q1, d: 0.3, a: 0, alpha: 90deg },
+            revolute { theta: q2, d: 0, a: 0.4, alpha: 0 },
+        ],
+    }
+}
+
+/// The description's base and tool reach `model()`, and `tool_pose` places the tool
+/// 0.15 along the flange's z axis, turned 90° about it.
+#[test]
+fn tool_offset_reaches_the_model_and_the_pose() {
+    use dyngen::{compose, Transform};
+    let p = WithToolParams::from_values(
+        random(&WithTool::PARAMETER_NAMES, 3)
+            .try_into()
+            .expect("length"),
+    );
+    let mut model = WithTool::model(&p);
+    assert_eq!(
+        model.tool,
+        compose(&[
+            Transform::Trans([0.0, 0.0, 0.15]),
+            Transform::RotZ(std::f64::consts::FRAC_PI_2)
+        ])
+    );
+    let mut rng = Rng(4);
+    for _ in 0..10 {
+        let q = [rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)];
+        let t = dyngen::numeric::tool_pose(&model, &q).expect("2 joints");
+        let tool = model.tool;
+        model.tool = compose(&[]);
+        let flange = dyngen::numeric::tool_pose(&model, &q).expect("2 joints");
+        model.tool = tool;
+        for k in 0..3 {
+            let want = flange[(k, 3)] + 0.15 * flange[(k, 2)];
+            assert!((t[(k, 3)] - want).abs() < 1e-14, "{t} {flange}");
+            // x of the tool = y of the flange (Rz(90°)).
+            assert!((t[(k, 0)] - flange[(k, 1)]).abs() < 1e-14);
+        }
     }
 }

@@ -54,11 +54,35 @@ macro_rules! robot_tests {
                 );
             }
 
+            /// d/dt(T + U) = q̇ᵀ(τ − friction) along 0.5 s of RK4 (h = 1 ms) under a smooth
+            /// torque scaled by M_ii(q₀), from a random state: the energy change matches the
+            /// work done to integration accuracy (below 1e-8, or converging at RK4's order).
+            #[test]
+            fn energy_balance_along_a_trajectory() {
+                let model = R::model(&$params);
+                let mut rng = Rng(31);
+                let (q0, _, _) = random_state::<N>(&model, &mut rng, $stroke);
+                let a = R::coefficients(&$params);
+                let m = R::mass_matrix(&q0, &a);
+                let scale = nalgebra::SVector::<f64, N>::from_fn(|i, _| m[(i, i)]);
+                let drift = energy_balance_scaled::<R, N, K>(&$params, q0, 1e-3, 500, scale);
+                // Integration accuracy: small, or shrinking like h⁴ when h is halved.
+                let half = energy_balance_scaled::<R, N, K>(&$params, q0, 5e-4, 1000, scale);
+                eprintln!(
+                    "{}: energy balance {drift:e} (h = 1 ms), {half:e} (h = 0.5 ms)",
+                    stringify!($module)
+                );
+                assert!(
+                    drift < 1e-8 || (half < drift / 8.0 && half < 1e-7),
+                    "{drift:e} {half:e}"
+                );
+            }
+
             #[test]
             fn forward_dynamics_regressor_energies() {
                 let ex = extended::<R, N, K>(&$params, 50, 9, $stroke);
                 eprintln!("{}: {ex:?}", stringify!($module));
-                assert!(ex.forward_inverse < 1e-8 && ex.regressor < 1e-12, "{ex:?}");
+                assert!(ex.forward_inverse < 1e-9 && ex.regressor < 1e-12, "{ex:?}");
                 assert!(
                     ex.kinetic < 1e-12 && ex.potential < 1e-11 && ex.friction < 1e-12,
                     "{ex:?}"

@@ -129,6 +129,42 @@ pub fn forward_kinematics(model: &Model, q: &[f64]) -> Result<Vec<Matrix4<f64>>,
     Ok(out)
 }
 
+/// The pose of the tool frame in the world frame: base · T₁(q₁) ⋯ T_N(q_N) · tool, with
+/// T_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i) in standard DH and
+/// T_i = Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i) in modified DH (a link's `a`, `alpha`
+/// are then those of its preceding axis). This is where `base` and `tool` of a
+/// description act; the dynamics depend on the base's rotation only.
+pub fn tool_pose(model: &Model, q: &[f64]) -> Result<Matrix4<f64>, NumericError> {
+    check_len(model, "q", q)?;
+    let hom = |m: &[[f64; 4]; 4]| Matrix4::from_fn(|i, j| m[i][j]);
+    let mut t = hom(&model.base);
+    for (link, &qi) in model.links.iter().zip(q) {
+        let (theta, d) = match link.kind {
+            JointKind::Revolute => (qi + link.theta, link.d),
+            JointKind::Prismatic => (link.theta, qi + link.d),
+        };
+        let (st, ct) = ComplexField::sin_cos(theta);
+        let (sa, ca) = ComplexField::sin_cos(link.alpha);
+        #[rustfmt::skip]
+        let a = match model.convention {
+            Convention::Standard => Matrix4::new(
+                ct, -st * ca, st * sa, link.a * ct,
+                st, ct * ca, -ct * sa, link.a * st,
+                0.0, sa, ca, d,
+                0.0, 0.0, 0.0, 1.0,
+            ),
+            Convention::Modified => Matrix4::new(
+                ct, -st, 0.0, link.a,
+                st * ca, ct * ca, -sa, -d * sa,
+                st * sa, ct * sa, ca, d * ca,
+                0.0, 0.0, 0.0, 1.0,
+            ),
+        };
+        t *= a;
+    }
+    Ok(t * hom(&model.tool))
+}
+
 /// The model in the form the algorithms work on: standard DH, gravity in frame {0}
 /// (borrowed when it already is).
 pub(crate) fn standard(model: &Model) -> Cow<'_, Model> {
@@ -418,6 +454,47 @@ mod tests {
                 )
             })
             .collect()
+    }
+
+    /// The tool pose of the planar 2R arm, mounted turned and raised, with a tool
+    /// offset, in standard and in modified DH, against the closed form
+    /// base · (l₁c₁ + (l₂ + t)c₁₂, l₁s₁ + (l₂ + t)s₁₂, 0), orientation Rz(q₁ + q₂).
+    #[test]
+    fn tool_pose_of_the_planar_2r_arm() {
+        use crate::model::{compose, Transform};
+        let base = compose(&[Transform::Trans([0.0, 0.0, 1.0]), Transform::RotZ(0.5)]);
+        let tool = compose(&[Transform::Trans([0.1, 0.0, 0.0])]);
+        let standard = Model {
+            base,
+            tool,
+            ..planar_2r()
+        };
+        // Modified DH: row i carries the preceding axis' a (a₀ = 0, a₁ = l₁); the last
+        // length l₂ goes into the tool.
+        let mut modified = planar_2r();
+        modified.convention = Convention::Modified;
+        modified.links[0].a = 0.0;
+        modified.links[1].a = L1;
+        modified.base = base;
+        modified.tool = compose(&[Transform::Trans([L2 + 0.1, 0.0, 0.0])]);
+        for (q, _, _) in states(2, 10, 3) {
+            let (x, y) = (
+                L1 * q[0].cos() + (L2 + 0.1) * (q[0] + q[1]).cos(),
+                L1 * q[0].sin() + (L2 + 0.1) * (q[0] + q[1]).sin(),
+            );
+            let (c, s) = (0.5f64.cos(), 0.5f64.sin());
+            let want = [c * x - s * y, s * x + c * y, 1.0];
+            let phi = 0.5 + q[0] + q[1];
+            for model in [&standard, &modified] {
+                let t = tool_pose(model, &q).unwrap();
+                for k in 0..3 {
+                    assert!(close(t[(k, 3)], want[k], 1e-14), "{t}");
+                }
+                assert!(close(t[(0, 0)], phi.cos(), 1e-14) && close(t[(1, 0)], phi.sin(), 1e-14));
+                assert!(close(t[(2, 2)], 1.0, 1e-15) && t[(3, 3)] == 1.0);
+            }
+        }
+        assert!(tool_pose(&standard, &[0.0]).is_err());
     }
 
     #[test]
