@@ -58,17 +58,22 @@ struct Graph {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
     overflow: bool,
+    /// Differences in one orientation only: b − a (a < b) is −(a − b), a negation
+    /// that the enclosing sum or difference absorbs, so a − b and b − a are computed
+    /// once (a pivot-order variant; the smaller program wins).
+    canonical: bool,
 }
 
 const ZERO: Id = Id(0);
 const ONE: Id = Id(1);
 
 impl Graph {
-    fn new() -> Graph {
+    fn new(canonical: bool) -> Graph {
         let mut g = Graph {
             nodes: Vec::new(),
             index: HashMap::new(),
             overflow: false,
+            canonical,
         };
         g.intern(Node::Const(Ratio::ZERO));
         g.intern(Node::Const(Ratio::ONE));
@@ -121,7 +126,9 @@ impl Graph {
             return x;
         }
         if let Node::Sub(x, y) = self.nodes[a.0 as usize] {
-            return self.sub(y, x);
+            if !self.canonical {
+                return self.sub(y, x);
+            }
         }
         self.intern(Node::Neg(a))
     }
@@ -166,6 +173,10 @@ impl Graph {
             // −x − b = −(x + b)
             let s = self.add(x, b);
             return self.neg(s);
+        }
+        if self.canonical && a > b {
+            let d = self.intern(Node::Sub(b, a));
+            return self.intern(Node::Neg(d));
         }
         self.intern(Node::Sub(a, b))
     }
@@ -598,7 +609,7 @@ pub fn program(st: &Setup, coefficients: &[Poly], a_start: usize, terms: Terms) 
     }
     // The pivot choice changes the size of the program; a few orders are tried (each
     // costs milliseconds) and the smallest program kept.
-    (0..PIVOT_ORDERS)
+    (0..2 * PIVOT_ORDERS)
         .filter_map(|order| program_with(st, coefficients, a_start, terms, order))
         .min_by_key(|p| {
             let c = p.counts();
@@ -615,11 +626,13 @@ fn program_with(
     terms: Terms,
     order: u8,
 ) -> Option<Program> {
+    // Variants: the pivot order, and whether differences are canonical.
+    let (order, canonical) = (order % PIVOT_ORDERS, order >= PIVOT_ORDERS);
     let l = &st.layout;
     let width = l.nvars() - l.tail;
     let pivots = choose_pivots(l, coefficients, order)?;
     let mut ne = Ne {
-        g: Graph::new(),
+        g: Graph::new(canonical),
         l,
         width,
         pivots,
@@ -632,7 +645,7 @@ fn program_with(
     if ne.g.overflow {
         return None;
     }
-    Some(lower(&ne.g, &outs))
+    Some(lower_best(&ne.g, &outs))
 }
 
 /// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
@@ -695,7 +708,7 @@ pub fn matrix_program(
     if !st.layout.trig_pairs.is_empty() {
         return None;
     }
-    (0..PIVOT_ORDERS)
+    (0..2 * PIVOT_ORDERS)
         .filter_map(|order| matrix_with(st, coefficients, a_start, coriolis, order))
         .min_by_key(|p| {
             let c = p.counts();
@@ -710,10 +723,12 @@ fn matrix_with(
     coriolis: bool,
     order: u8,
 ) -> Option<Program> {
+    // Variants: the pivot order, and whether differences are canonical.
+    let (order, canonical) = (order % PIVOT_ORDERS, order >= PIVOT_ORDERS);
     let l = &st.layout;
     let pivots = choose_pivots(l, coefficients, order)?;
     let mut ne = Ne {
-        g: Graph::new(),
+        g: Graph::new(canonical),
         l,
         width: l.nvars() - l.tail,
         pivots,
@@ -750,7 +765,7 @@ fn matrix_with(
     if ne.g.overflow {
         return None;
     }
-    Some(lower(&ne.g, &m))
+    Some(lower_best(&ne.g, &m))
 }
 
 /// The regressor Y (τ = Y a without friction) as one program with N·`columns`
@@ -760,7 +775,7 @@ pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> O
     if !st.layout.trig_pairs.is_empty() {
         return None;
     }
-    (0..PIVOT_ORDERS)
+    (0..2 * PIVOT_ORDERS)
         .filter_map(|order| regressor_with(st, coefficients, columns, order))
         .min_by_key(|p| {
             let c = p.counts();
@@ -769,10 +784,12 @@ pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> O
 }
 
 fn regressor_with(st: &Setup, coefficients: &[Poly], columns: usize, order: u8) -> Option<Program> {
+    // Variants: the pivot order, and whether differences are canonical.
+    let (order, canonical) = (order % PIVOT_ORDERS, order >= PIVOT_ORDERS);
     let l = &st.layout;
     let pivots = choose_pivots(l, coefficients, order)?;
     let mut ne = Ne {
-        g: Graph::new(),
+        g: Graph::new(canonical),
         l,
         width: l.nvars() - l.tail,
         pivots,
@@ -799,7 +816,7 @@ fn regressor_with(st: &Setup, coefficients: &[Poly], columns: usize, order: u8) 
     if ne.g.overflow {
         return None;
     }
-    Some(lower(&ne.g, &outs))
+    Some(lower_best(&ne.g, &outs))
 }
 
 fn forward(
@@ -1072,6 +1089,182 @@ fn choose_pivots(
 }
 
 /// The reachable part of the graph as a program, nodes in creation (topological) order.
+/// The smaller of the program as built and its [`factored`] form.
+fn lower_best(g: &Graph, outs: &[Id]) -> Program {
+    let plain = lower(g, outs);
+    let (fg, fouts) = factored(g, outs);
+    let f = lower(&fg, &fouts);
+    let size = |p: &Program| {
+        let c = p.counts();
+        c.mul + c.add
+    };
+    if size(&f) < size(&plain) {
+        f
+    } else {
+        plain
+    }
+}
+
+/// Distributive factoring of sums: every maximal sum (Add, Sub, Neg nodes used once,
+/// opened into signed terms) whose terms include products used nowhere else is
+/// regrouped, greedily by the factor most terms share: x·p ± x·q ± … → x·(p ± q ± …),
+/// one multiplication instead of several (effective parameters meeting the same
+/// kinematic product, or one parameter meeting several).
+fn factored(g: &Graph, outs: &[Id]) -> (Graph, Vec<Id>) {
+    let n = g.nodes.len();
+    let mut uses = vec![0u32; n];
+    let mut live = vec![false; n];
+    let mut stack: Vec<Id> = outs.to_vec();
+    for o in outs {
+        uses[o.0 as usize] += 1;
+    }
+    while let Some(id) = stack.pop() {
+        if live[id.0 as usize] {
+            continue;
+        }
+        live[id.0 as usize] = true;
+        let children: Vec<Id> = match &g.nodes[id.0 as usize] {
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => vec![*a, *b],
+            Node::Neg(a) => vec![*a],
+            Node::Const(_) | Node::Var(_) => Vec::new(),
+        };
+        for c in &children {
+            uses[c.0 as usize] += 1;
+            stack.push(*c);
+        }
+    }
+    let mut f = Factor {
+        g,
+        uses,
+        ng: Graph::new(g.canonical),
+        memo: HashMap::new(),
+    };
+    let nouts = outs.iter().map(|o| f.rebuild(*o)).collect();
+    (f.ng, nouts)
+}
+
+struct Factor<'a> {
+    g: &'a Graph,
+    uses: Vec<u32>,
+    ng: Graph,
+    memo: HashMap<Id, Id>,
+}
+
+impl Factor<'_> {
+    fn is_sum(&self, id: Id) -> bool {
+        matches!(
+            self.g.nodes[id.0 as usize],
+            Node::Add(..) | Node::Sub(..) | Node::Neg(_)
+        )
+    }
+
+    /// The signed leaves of the sum at `id` (entering sums used only here).
+    fn terms(&self, id: Id, plus: bool, out: &mut Vec<(Id, bool)>, top: bool) {
+        if !top && !(self.is_sum(id) && self.uses[id.0 as usize] == 1) {
+            out.push((id, plus));
+            return;
+        }
+        match self.g.nodes[id.0 as usize] {
+            Node::Add(a, b) => {
+                self.terms(a, plus, out, false);
+                self.terms(b, plus, out, false);
+            }
+            Node::Sub(a, b) => {
+                self.terms(a, plus, out, false);
+                self.terms(b, !plus, out, false);
+            }
+            Node::Neg(a) => self.terms(a, !plus, out, false),
+            _ => out.push((id, plus)),
+        }
+    }
+
+    fn rebuild(&mut self, id: Id) -> Id {
+        if let Some(x) = self.memo.get(&id) {
+            return *x;
+        }
+        let out = match self.g.nodes[id.0 as usize].clone() {
+            Node::Const(r) => self.ng.konst(Some(r)),
+            Node::Var(v) => self.ng.var(v),
+            Node::Mul(a, b) => {
+                let (a, b) = (self.rebuild(a), self.rebuild(b));
+                self.ng.mul(a, b)
+            }
+            Node::Add(..) | Node::Sub(..) | Node::Neg(_) => {
+                let mut leaves = Vec::new();
+                self.terms(id, true, &mut leaves, true);
+                // Products used only here are candidates for factoring.
+                let mut cands: Vec<(Id, Id, bool)> = Vec::new();
+                let mut rest: Vec<(Id, bool)> = Vec::new();
+                for (leaf, plus) in leaves {
+                    match self.g.nodes[leaf.0 as usize] {
+                        Node::Mul(x, y) if self.uses[leaf.0 as usize] == 1 => {
+                            cands.push((x, y, plus))
+                        }
+                        _ => rest.push((leaf, plus)),
+                    }
+                }
+                let mut built: Vec<(Id, bool)> = Vec::new();
+                loop {
+                    let mut count: BTreeMap<Id, usize> = BTreeMap::new();
+                    for (x, y, _) in &cands {
+                        *count.entry(*x).or_default() += 1;
+                        if y != x {
+                            *count.entry(*y).or_default() += 1;
+                        }
+                    }
+                    let best = count
+                        .iter()
+                        .filter(|(_, c)| **c >= 2)
+                        .max_by_key(|(id, c)| (**c, std::cmp::Reverse(**id)));
+                    let Some((&fac, _)) = best else { break };
+                    let mut inner: Vec<(Id, bool)> = Vec::new();
+                    cands.retain(|(x, y, plus)| {
+                        if *x == fac {
+                            inner.push((*y, *plus));
+                            false
+                        } else if *y == fac {
+                            inner.push((*x, *plus));
+                            false
+                        } else {
+                            true
+                        }
+                    });
+                    let inner: Vec<(Id, bool)> =
+                        inner.into_iter().map(|(o, p)| (self.rebuild(o), p)).collect();
+                    let sum = self.signed_sum(&inner);
+                    let fac = self.rebuild(fac);
+                    built.push((self.ng.mul(fac, sum), true));
+                }
+                for (x, y, plus) in cands {
+                    let (x, y) = (self.rebuild(x), self.rebuild(y));
+                    built.push((self.ng.mul(x, y), plus));
+                }
+                for (leaf, plus) in rest {
+                    built.push((self.rebuild(leaf), plus));
+                }
+                self.signed_sum(&built)
+            }
+        };
+        self.memo.insert(id, out);
+        out
+    }
+
+    /// Σ ±t, starting from a positive term where there is one.
+    fn signed_sum(&mut self, terms: &[(Id, bool)]) -> Id {
+        let mut order: Vec<&(Id, bool)> = terms.iter().filter(|t| t.1).collect();
+        order.extend(terms.iter().filter(|t| !t.1));
+        let mut acc = ZERO;
+        for (t, plus) in order {
+            acc = if *plus {
+                self.ng.add(acc, *t)
+            } else {
+                self.ng.sub(acc, *t)
+            };
+        }
+        acc
+    }
+}
+
 fn lower(g: &Graph, outs: &[Id]) -> Program {
     let mut live = vec![false; g.nodes.len()];
     let mut stack: Vec<Id> = outs.to_vec();
