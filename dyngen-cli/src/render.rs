@@ -219,13 +219,15 @@ impl Report<'_> {
         match self.format {
             Format::Markdown => {
                 s.push_str(&format!(
-                    "## {}\n\nPlus {sincos} `sin_cos` per call.\n\n\
-                     | function | expanded mul | expanded add | emitted mul | emitted add |\n\
-                     | --- | ---: | ---: | ---: | ---: |\n",
+                    "## {}\n\n{sincos} revolute joints (one `sin_cos` each at most).\n\n\
+                     | function | expanded mul | expanded add | emitted mul | emitted add | div | sin_cos |\n\
+                     | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
                     self.title(Section::Counts)
                 ));
-                for (name, m0, a0, m1, a1) in rows {
-                    s.push_str(&format!("| `{name}` | {m0} | {a0} | {m1} | {a1} |\n"));
+                for (name, [m0, a0, _, _], [m1, a1, d1, s1]) in rows {
+                    s.push_str(&format!(
+                        "| `{name}` | {m0} | {a0} | {m1} | {a1} | {d1} | {s1} |\n"
+                    ));
                 }
             }
             _ => {
@@ -235,12 +237,12 @@ impl Report<'_> {
                     ""
                 };
                 s.push_str(&format!(
-                    "{c}{}, plus {sincos} sin_cos:\n",
+                    "{c}{} ({sincos} revolute joints):\n",
                     self.title(Section::Counts)
                 ));
-                for (name, m0, a0, m1, a1) in rows {
+                for (name, [m0, a0, _, _], [m1, a1, d1, s1]) in rows {
                     s.push_str(&format!(
-                        "{c}  {name:>16}: {m0:>7} mul + {a0:>6} add  ->  {m1:>6} mul + {a1:>6} add\n"
+                        "{c}  {name:>16}: {m0:>7} mul + {a0:>6} add  ->  {m1:>6} mul + {a1:>6} add + {d1} div, {s1} sin_cos\n"
                     ));
                 }
             }

@@ -19,11 +19,11 @@ pub fn items(d: &Derivation, desc: &Description) -> TokenStream {
     emit::emit(d, &names)
 }
 
-/// One row of the model's `OPERATION_COUNTS`: (function, mul, add term by term,
-/// mul, add as emitted).
-pub type CountRow = (String, u64, u64, u64, u64);
+/// One row of the model's `OPERATIONS`: (function, [mul, add, div, sin_cos] of the
+/// expanded entries term by term, the same as emitted).
+pub type CountRow = (String, [u64; 4], [u64; 4]);
 
-/// The operation counts, read from the emitted `OPERATION_COUNTS` and `SIN_COS_CALLS`
+/// The operation counts, read from the emitted `OPERATIONS` and `SIN_COS_CALLS`
 /// constants (so they are the macro's numbers by construction).
 pub fn operation_counts(tokens: &TokenStream) -> Result<(Vec<CountRow>, u64), String> {
     let file: syn::File = syn::parse2(tokens.clone())
@@ -36,7 +36,7 @@ pub fn operation_counts(tokens: &TokenStream) -> Result<(Vec<CountRow>, u64), St
             let syn::ImplItem::Const(c) = it else {
                 continue;
             };
-            if c.ident == "OPERATION_COUNTS" {
+            if c.ident == "OPERATIONS" {
                 rows = Some(count_rows(&c.expr)?);
             } else if c.ident == "SIN_COS_CALLS" {
                 sincos = Some(int(&c.expr)?);
@@ -45,7 +45,7 @@ pub fn operation_counts(tokens: &TokenStream) -> Result<(Vec<CountRow>, u64), St
     }
     match (rows, sincos) {
         (Some(r), Some(s)) => Ok((r, s)),
-        _ => Err("error: internal: no OPERATION_COUNTS in the emitted code".into()),
+        _ => Err("error: internal: no OPERATIONS in the emitted code".into()),
     }
 }
 
@@ -59,25 +59,34 @@ fn int(e: &syn::Expr) -> Result<u64, String> {
     }
 }
 
+fn four(e: &syn::Expr) -> Result<[u64; 4], String> {
+    let syn::Expr::Array(a) = e else {
+        return Err("error: internal: an OPERATIONS entry is not an array".into());
+    };
+    let v: Vec<u64> = a.elems.iter().map(int).collect::<Result<_, _>>()?;
+    v.try_into()
+        .map_err(|_| "error: internal: an OPERATIONS entry has the wrong length".into())
+}
+
 fn count_rows(e: &syn::Expr) -> Result<Vec<CountRow>, String> {
     let syn::Expr::Array(arr) = e else {
-        return Err("error: internal: OPERATION_COUNTS is not an array".into());
+        return Err("error: internal: OPERATIONS is not an array".into());
     };
     arr.elems
         .iter()
         .map(|el| {
             let syn::Expr::Tuple(t) = el else {
-                return Err("error: internal: an OPERATION_COUNTS row is not a tuple".into());
+                return Err("error: internal: an OPERATIONS row is not a tuple".into());
             };
             let v: Vec<&syn::Expr> = t.elems.iter().collect();
             let [syn::Expr::Lit(syn::ExprLit {
                 lit: syn::Lit::Str(name),
                 ..
-            }), a, b, c, d] = v.as_slice()
+            }), a, b] = v.as_slice()
             else {
-                return Err("error: internal: an OPERATION_COUNTS row has the wrong shape".into());
+                return Err("error: internal: an OPERATIONS row has the wrong shape".into());
             };
-            Ok((name.value(), int(a)?, int(b)?, int(c)?, int(d)?))
+            Ok((name.value(), four(a)?, four(b)?))
         })
         .collect()
 }

@@ -1229,8 +1229,10 @@ impl Factor<'_> {
                             true
                         }
                     });
-                    let inner: Vec<(Id, bool)> =
-                        inner.into_iter().map(|(o, p)| (self.rebuild(o), p)).collect();
+                    let inner: Vec<(Id, bool)> = inner
+                        .into_iter()
+                        .map(|(o, p)| (self.rebuild(o), p))
+                        .collect();
                     let sum = self.signed_sum(&inner);
                     let fac = self.rebuild(fac);
                     built.push((self.ng.mul(fac, sum), true));
