@@ -407,8 +407,7 @@ impl Planar2R {
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
         let [q1, q2] = q.data.0[0];
         let [_, _, _, a4, a5] = a.data.0[0];
-        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (mut w0, mut w1, mut w2, mut w3, mut w4, mut w5): (T, T, T, T, T, T);
         let mut o = [T::zero(); 2usize];
         w0 = s1 * s2;
@@ -435,8 +434,7 @@ impl Planar2R {
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
         let [a1, a2, a3, a4, a5] = a.data.0[0];
-        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (
             mut w0,
             mut w1,
@@ -599,8 +597,7 @@ impl Planar2R {
     ) -> T {
         let [q1, q2] = q.data.0[0];
         let [_, _, _, a4, a5] = a.data.0[0];
-        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (mut w0, mut w1, mut w2): (T, T, T);
         w0 = s2 * c1;
         w1 = s1 * c2;
@@ -617,8 +614,7 @@ impl Planar2R {
         let [q1, q2] = q.data.0[0];
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
-        let (s1, c1) = ::dyngen::trig::sin_cos(q1);
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (
             mut w0,
             mut w1,

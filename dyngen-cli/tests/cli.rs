@@ -449,7 +449,18 @@ fn operation_counts_match_the_emitted_code() {
                 (e[0], e[1]),
                 "{file}: {name}: operators in the body vs OPERATIONS"
             );
-            let calls = quote::quote!(#body).to_string().matches("sin_cos").count();
+            // `sin_cos(q)` once per joint, or `sin_cos_all([q1, q2, ...])` for several.
+            let text = quote::quote!(#body).to_string();
+            let mut calls = text.matches("sin_cos (").count();
+            for (at, _) in text.match_indices("sin_cos_all ([") {
+                let args = &text[at..];
+                let args = &args[..args.find(']').unwrap()];
+                // (The formatted file may end the list with a comma.)
+                calls += args["sin_cos_all ([".len()..]
+                    .split(',')
+                    .filter(|a| !a.trim().is_empty())
+                    .count();
+            }
             assert_eq!(calls, e[3], "{file}: {name}: sin_cos calls");
             names.push((name, e));
         }

@@ -133,6 +133,149 @@ pub fn sin_cos<T: RealField + Copy + 'static>(x: T) -> (T, T) {
     x.sin_cos()
 }
 
+/// |x| below which [`sin_cos_all`] reduces two lanes at once: 2¹⁹·π/2, so the quadrant
+/// n has at most 20 bits and n times each 33-bit part of π/2 is exact.
+const PAIR_LIMIT: f64 = 823_549.6;
+/// 1.5·2⁵²: x·2/π + ROUND rounds to an integer whose low bits are those of n.
+const ROUND: f64 = 6_755_399_441_055_744.0;
+
+/// (sin x_i, cos x_i) for every element: for `f64` two joints at a time in SSE2
+/// registers ([`sin_cos_pair`], ≤ 1 ulp as [`sin_cos_f64`]), any element out of its
+/// range (or a lone last one) through [`sin_cos`]; other scalars element by element
+/// with their own `sin_cos`.
+#[inline]
+pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> ([T; M], [T; M]) {
+    let mut s = [T::zero(); M];
+    let mut c = [T::zero(); M];
+    if let Some(v) = (&x as &dyn Any).downcast_ref::<[f64; M]>() {
+        let mut sf = [0.0f64; M];
+        let mut cf = [0.0f64; M];
+        let mut i = 0;
+        while i < M {
+            if i + 1 < M && v[i].abs() < PAIR_LIMIT && v[i + 1].abs() < PAIR_LIMIT {
+                let ((s0, s1), (c0, c1)) = sin_cos_pair(v[i], v[i + 1]);
+                (sf[i], sf[i + 1], cf[i], cf[i + 1]) = (s0, s1, c0, c1);
+                i += 2;
+            } else {
+                (sf[i], cf[i]) = sin_cos(v[i]);
+                i += 1;
+            }
+        }
+        for k in 0..M {
+            s[k] = T::from_subset(&sf[k]);
+            c[k] = T::from_subset(&cf[k]);
+        }
+        return (s, c);
+    }
+    for k in 0..M {
+        (s[k], c[k]) = sin_cos(x[k]);
+    }
+    (s, c)
+}
+
+/// ((sin a, sin b), (cos a, cos b)) for |a|, |b| < 823 549.6, both lanes at once, with
+/// the mathematics of [`sin_cos_f64`] and no branches: the quadrant n by rounding
+/// x·2/π; x − n·π/2 in double-double from fdlibm's four parts of π/2 (151 bits), the
+/// two subtractions after the exact first one with their exact errors (two-sum);
+/// fdlibm's kernels, its case split of the cosine written as a selection; the
+/// quadrant's swap and signs from n's low bits.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    use core::arch::x86_64::*;
+    // SAFETY: SSE2 is part of the x86_64 baseline, so every intrinsic here is
+    // available; the two stores write four doubles into `out`, which holds four.
+    unsafe {
+        let splat = |v: f64| _mm_set1_pd(v);
+        let x = _mm_set_pd(b, a);
+        let big = _mm_add_pd(_mm_mul_pd(x, splat(INVPIO2)), splat(ROUND));
+        let f = _mm_sub_pd(big, splat(ROUND));
+        let two_diff = |p: __m128d, q: __m128d| {
+            let s = _mm_sub_pd(p, q);
+            let bb = _mm_sub_pd(s, p);
+            let e = _mm_sub_pd(_mm_sub_pd(p, _mm_sub_pd(s, bb)), _mm_add_pd(q, bb));
+            (s, e)
+        };
+        let t = _mm_sub_pd(x, _mm_mul_pd(f, splat(PIO2_1)));
+        let (r2, e2) = two_diff(t, _mm_mul_pd(f, splat(PIO2_2)));
+        let (r3, e3) = two_diff(r2, _mm_mul_pd(f, splat(PIO2_3)));
+        let tail = _mm_sub_pd(_mm_mul_pd(f, splat(PIO2_3T)), _mm_add_pd(e2, e3));
+        let y0 = _mm_sub_pd(r3, tail);
+        let y1 = _mm_sub_pd(_mm_sub_pd(r3, y0), tail);
+        // Kernels.
+        let z = _mm_mul_pd(y0, y0);
+        let v = _mm_mul_pd(z, y0);
+        let poly = |cs: &[f64]| {
+            let mut acc = splat(cs[cs.len() - 1]);
+            for &k in cs[..cs.len() - 1].iter().rev() {
+                acc = _mm_add_pd(splat(k), _mm_mul_pd(z, acc));
+            }
+            acc
+        };
+        let rs = poly(&[S2, S3, S4, S5, S6]);
+        let half = splat(0.5);
+        // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
+        let inner = _mm_sub_pd(_mm_mul_pd(half, y1), _mm_mul_pd(v, rs));
+        let sn = _mm_sub_pd(
+            y0,
+            _mm_sub_pd(
+                _mm_sub_pd(_mm_mul_pd(z, inner), y1),
+                _mm_mul_pd(v, splat(S1)),
+            ),
+        );
+        let rc = _mm_mul_pd(z, poly(&[C1, C2, C3, C4, C5, C6]));
+        // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above 0x3fe90000,
+        // else |y0|/4 with the low word cleared.
+        let abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fff_ffff_ffff_ffff));
+        let ay = _mm_and_pd(y0, abs_mask);
+        let quarter = _mm_castsi128_pd(_mm_sub_epi64(
+            _mm_and_si128(_mm_castpd_si128(ay), _mm_set1_epi64x(-0x1_0000_0000)),
+            _mm_set1_epi64x(0x0020_0000_0000_0000),
+        ));
+        let small = _mm_cmplt_pd(ay, splat(f64::from_bits(0x3fd3_3333_0000_0000)));
+        let large = _mm_cmpge_pd(ay, splat(f64::from_bits(0x3fe9_0001_0000_0000)));
+        let qx = _mm_or_pd(
+            _mm_and_pd(large, splat(0.28125)),
+            _mm_andnot_pd(_mm_or_pd(small, large), quarter),
+        );
+        // cos = (1 − qx) − ((½z − qx) − (z·rc − y0·y1))
+        let cs = _mm_sub_pd(
+            _mm_sub_pd(splat(1.0), qx),
+            _mm_sub_pd(
+                _mm_sub_pd(_mm_mul_pd(half, z), qx),
+                _mm_sub_pd(_mm_mul_pd(z, rc), _mm_mul_pd(y0, y1)),
+            ),
+        );
+        // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits 1 of
+        // n and n + 1.
+        let n = _mm_castpd_si128(big);
+        let lane = |bit0: __m128i| {
+            let m = _mm_srai_epi32(_mm_slli_epi64(bit0, 63), 31);
+            _mm_castsi128_pd(_mm_shuffle_epi32(m, 0xf5))
+        };
+        let swap = lane(n);
+        let sign_s = _mm_castsi128_pd(_mm_slli_epi64(_mm_srli_epi64(n, 1), 63));
+        let n1 = _mm_add_epi64(n, _mm_set1_epi64x(1));
+        let sign_c = _mm_castsi128_pd(_mm_slli_epi64(_mm_srli_epi64(n1, 1), 63));
+        let first = _mm_or_pd(_mm_and_pd(swap, cs), _mm_andnot_pd(swap, sn));
+        let second = _mm_or_pd(_mm_and_pd(swap, sn), _mm_andnot_pd(swap, cs));
+        let s = _mm_xor_pd(first, sign_s);
+        let c = _mm_xor_pd(second, sign_c);
+        let mut out = [0.0f64; 4];
+        _mm_storeu_pd(out.as_mut_ptr(), s);
+        _mm_storeu_pd(out.as_mut_ptr().add(2), c);
+        ((out[0], out[1]), (out[2], out[3]))
+    }
+}
+
+/// ((sin a, sin b), (cos a, cos b)) off x86_64: the scalar path twice.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline]
+pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    let ((sa, ca), (sb, cb)) = (sin_cos(a), sin_cos(b));
+    ((sa, sb), (ca, cb))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,5 +342,70 @@ mod tests {
         assert_eq!((s, c), (1e7f64.sin(), 1e7f64.cos()));
         let (s, c) = sin_cos(0.5f32);
         assert_eq!((s, c), 0.5f32.sin_cos());
+    }
+
+    #[test]
+    fn pairs_agree_with_the_platform_to_one_ulp() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let mut worst = 0;
+        for range in [0.5, 4.0, 10.0, 1e3, 8e5] {
+            for _ in 0..100_000 {
+                let (a, b) = (
+                    (2.0 * rng.next() - 1.0) * range,
+                    (2.0 * rng.next() - 1.0) * range,
+                );
+                let ((sa, sb), (ca, cb)) = sin_cos_pair(a, b);
+                for (x, s, c) in [(a, sa, ca), (b, sb, cb)] {
+                    worst = worst.max(ulps(s, x.sin())).max(ulps(c, x.cos()));
+                }
+            }
+        }
+        assert!(worst <= 1, "worst difference {worst} ulp");
+        // Near multiples of π/2 (cancellation), on both sides, and the kernel's cases.
+        let mut worst = 0;
+        for k in (-20_000i32..=20_000).filter(|k| *k != 0) {
+            let base = k as f64 * core::f64::consts::FRAC_PI_2;
+            let (up, down) = (
+                f64::from_bits(base.to_bits() + 1),
+                f64::from_bits(base.to_bits() - 1),
+            );
+            for (a, b) in [
+                (base, up),
+                (down, base + 0.29),
+                (base + 0.31, base - core::f64::consts::FRAC_PI_4 - 1e-6),
+            ] {
+                let ((sa, sb), (ca, cb)) = sin_cos_pair(a, b);
+                for (x, s, c) in [(a, sa, ca), (b, sb, cb)] {
+                    worst = worst.max(ulps(s, x.sin())).max(ulps(c, x.cos()));
+                }
+            }
+        }
+        assert!(worst <= 1, "near kπ/2: worst difference {worst} ulp");
+        let ((s0, s1), (c0, c1)) = sin_cos_pair(-0.0, 0.0);
+        assert!(s0 == 0.0 && s0.is_sign_negative() && s1.is_sign_positive());
+        assert_eq!((c0, c1), (1.0, 1.0));
+    }
+
+    #[test]
+    fn all_at_once_with_fallbacks() {
+        let x = [0.5, -2.0, 3.0, f64::NAN, 1e7, 7.0, -1e-9];
+        let (s, c) = sin_cos_all(x);
+        for i in 0..x.len() {
+            let (ws, wc) = sin_cos(x[i]);
+            if x[i].is_nan() {
+                assert!(s[i].is_nan() && c[i].is_nan());
+            } else {
+                assert!(
+                    ulps(s[i], ws) <= 1 && ulps(c[i], wc) <= 1,
+                    "{} {} {}",
+                    x[i],
+                    s[i],
+                    ws
+                );
+            }
+        }
+        let (s, c) = sin_cos_all([0.5f32, 2.0, 3.0]);
+        assert_eq!((s[1], c[1]), 2.0f32.sin_cos());
+        assert_eq!((s[2], c[2]), 3.0f32.sin_cos());
     }
 }

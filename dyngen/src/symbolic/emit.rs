@@ -262,15 +262,21 @@ fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) -> TokenStr
         }
     }
     if inputs.contains(&"q") {
-        for i in 0..n {
-            if d.kinds[i] == JointKind::Revolute && (used.contains(&i) || used.contains(&(n + i))) {
-                let (s, c, q) = (
-                    format_ident!("s{}", i + 1),
-                    format_ident!("c{}", i + 1),
-                    format_ident!("q{}", i + 1),
-                );
-                out.extend(quote!(let (#s, #c) = ::dyngen::trig::sin_cos(#q);));
-            }
+        let joints: Vec<usize> = (0..n)
+            .filter(|&i| {
+                d.kinds[i] == JointKind::Revolute && (used.contains(&i) || used.contains(&(n + i)))
+            })
+            .collect();
+        let s: Vec<Ident> = joints.iter().map(|i| format_ident!("s{}", i + 1)).collect();
+        let c: Vec<Ident> = joints.iter().map(|i| format_ident!("c{}", i + 1)).collect();
+        let q: Vec<Ident> = joints.iter().map(|i| format_ident!("q{}", i + 1)).collect();
+        match joints.len() {
+            0 => {}
+            // One joint: the scalar path; several: two at a time (`sin_cos_all`).
+            1 => out.extend(quote!(let (#(#s)*, #(#c)*) = ::dyngen::trig::sin_cos(#(#q)*);)),
+            _ => out.extend(
+                quote!(let ([#(#s),*], [#(#c),*]) = ::dyngen::trig::sin_cos_all([#(#q),*]);),
+            ),
         }
     }
     for i in 0..n {

@@ -1160,7 +1160,7 @@ impl Factor<'_> {
 
     /// The signed leaves of the sum at `id` (entering sums used only here).
     fn terms(&self, id: Id, plus: bool, out: &mut Vec<(Id, bool)>, top: bool) {
-        if !top && !(self.is_sum(id) && self.uses[id.0 as usize] == 1) {
+        if !(top || self.is_sum(id) && self.uses[id.0 as usize] == 1) {
             out.push((id, plus));
             return;
         }
