@@ -1284,10 +1284,40 @@ fn lower(g: &Graph, outs: &[Id]) -> Program {
             Node::Const(_) | Node::Var(_) => {}
         }
     }
+    // Emission order: depth first from the outputs (operands just before their first
+    // use), which keeps fewer values alive at once than creation order.
+    let mut order: Vec<usize> = Vec::new();
+    let mut placed = vec![false; g.nodes.len()];
+    // (Measured on the Stanford arm: fewer instructions for τ than creation order or
+    // the outputs in reverse.)
+    for o in outs {
+        let mut stack: Vec<(Id, bool)> = vec![(*o, false)];
+        while let Some((id, expanded)) = stack.pop() {
+            let i = id.0 as usize;
+            if placed[i] {
+                continue;
+            }
+            if expanded {
+                placed[i] = true;
+                order.push(i);
+                continue;
+            }
+            stack.push((id, true));
+            match g.nodes[i] {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                    stack.push((b, false));
+                    stack.push((a, false));
+                }
+                Node::Neg(a) => stack.push((a, false)),
+                Node::Const(_) | Node::Var(_) => {}
+            }
+        }
+    }
     let mut slot_of: Vec<Option<Slot>> = vec![None; g.nodes.len()];
     let mut instrs = Vec::new();
     let mut temps = 0;
-    for (i, node) in g.nodes.iter().enumerate() {
+    for i in order {
+        let node = &g.nodes[i];
         if !live[i] {
             continue;
         }
