@@ -152,6 +152,14 @@ pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> 
         let mut cf = [0.0f64; M];
         let mut i = 0;
         while i < M {
+            #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+            if i + 3 < M && v[i..i + 4].iter().all(|x| x.abs() < PAIR_LIMIT) {
+                let (s4, c4) = sin_cos_quad([v[i], v[i + 1], v[i + 2], v[i + 3]]);
+                sf[i..i + 4].copy_from_slice(&s4);
+                cf[i..i + 4].copy_from_slice(&c4);
+                i += 4;
+                continue;
+            }
             if i + 1 < M && v[i].abs() < PAIR_LIMIT && v[i + 1].abs() < PAIR_LIMIT {
                 let ((s0, s1), (c0, c1)) = sin_cos_pair(v[i], v[i + 1]);
                 (sf[i], sf[i + 1], cf[i], cf[i + 1]) = (s0, s1, c0, c1);
@@ -265,6 +273,98 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
         _mm_storeu_pd(out.as_mut_ptr(), s);
         _mm_storeu_pd(out.as_mut_ptr().add(2), c);
         ((out[0], out[1]), (out[2], out[3]))
+    }
+}
+
+/// [`sin_cos_pair`] for four lanes in AVX2 registers (the same operations, so the
+/// same results bit for bit); built when the target has AVX2 (`-C target-cpu=native`
+/// on such a machine).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+#[inline]
+pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    use core::arch::x86_64::*;
+    // SAFETY: this function is built only for targets with AVX2; the load and the
+    // stores move four doubles from `x` and into `so`, `co`, which hold four each.
+    unsafe {
+        let splat = |v: f64| _mm256_set1_pd(v);
+        let x = _mm256_loadu_pd(x.as_ptr());
+        let big = _mm256_add_pd(_mm256_mul_pd(x, splat(INVPIO2)), splat(ROUND));
+        let f = _mm256_sub_pd(big, splat(ROUND));
+        let two_diff = |p: __m256d, q: __m256d| {
+            let s = _mm256_sub_pd(p, q);
+            let bb = _mm256_sub_pd(s, p);
+            let e = _mm256_sub_pd(_mm256_sub_pd(p, _mm256_sub_pd(s, bb)), _mm256_add_pd(q, bb));
+            (s, e)
+        };
+        let t = _mm256_sub_pd(x, _mm256_mul_pd(f, splat(PIO2_1)));
+        let (r2, e2) = two_diff(t, _mm256_mul_pd(f, splat(PIO2_2)));
+        let (r3, e3) = two_diff(r2, _mm256_mul_pd(f, splat(PIO2_3)));
+        let tail = _mm256_sub_pd(_mm256_mul_pd(f, splat(PIO2_3T)), _mm256_add_pd(e2, e3));
+        let y0 = _mm256_sub_pd(r3, tail);
+        let y1 = _mm256_sub_pd(_mm256_sub_pd(r3, y0), tail);
+        // Kernels.
+        let z = _mm256_mul_pd(y0, y0);
+        let v = _mm256_mul_pd(z, y0);
+        let poly = |cs: &[f64]| {
+            let mut acc = splat(cs[cs.len() - 1]);
+            for &k in cs[..cs.len() - 1].iter().rev() {
+                acc = _mm256_add_pd(splat(k), _mm256_mul_pd(z, acc));
+            }
+            acc
+        };
+        let rs = poly(&[S2, S3, S4, S5, S6]);
+        let half = splat(0.5);
+        // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
+        let inner = _mm256_sub_pd(_mm256_mul_pd(half, y1), _mm256_mul_pd(v, rs));
+        let sn = _mm256_sub_pd(
+            y0,
+            _mm256_sub_pd(
+                _mm256_sub_pd(_mm256_mul_pd(z, inner), y1),
+                _mm256_mul_pd(v, splat(S1)),
+            ),
+        );
+        let rc = _mm256_mul_pd(z, poly(&[C1, C2, C3, C4, C5, C6]));
+        // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above 0x3fe90000,
+        // else |y0|/4 with the low word cleared.
+        let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fff_ffff_ffff_ffff));
+        let ay = _mm256_and_pd(y0, abs_mask);
+        let quarter = _mm256_castsi256_pd(_mm256_sub_epi64(
+            _mm256_and_si256(_mm256_castpd_si256(ay), _mm256_set1_epi64x(-0x1_0000_0000)),
+            _mm256_set1_epi64x(0x0020_0000_0000_0000),
+        ));
+        let small = _mm256_cmp_pd::<_CMP_LT_OQ>(ay, splat(f64::from_bits(0x3fd3_3333_0000_0000)));
+        let large = _mm256_cmp_pd::<_CMP_GE_OQ>(ay, splat(f64::from_bits(0x3fe9_0001_0000_0000)));
+        let qx = _mm256_or_pd(
+            _mm256_and_pd(large, splat(0.28125)),
+            _mm256_andnot_pd(_mm256_or_pd(small, large), quarter),
+        );
+        // cos = (1 − qx) − ((½z − qx) − (z·rc − y0·y1))
+        let cs = _mm256_sub_pd(
+            _mm256_sub_pd(splat(1.0), qx),
+            _mm256_sub_pd(
+                _mm256_sub_pd(_mm256_mul_pd(half, z), qx),
+                _mm256_sub_pd(_mm256_mul_pd(z, rc), _mm256_mul_pd(y0, y1)),
+            ),
+        );
+        // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits 1 of
+        // n and n + 1.
+        let n = _mm256_castpd_si256(big);
+        let lane = |bit0: __m256i| {
+            let m = _mm256_srai_epi32(_mm256_slli_epi64(bit0, 63), 31);
+            _mm256_castsi256_pd(_mm256_shuffle_epi32(m, 0xf5))
+        };
+        let swap = lane(n);
+        let sign_s = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_srli_epi64(n, 1), 63));
+        let n1 = _mm256_add_epi64(n, _mm256_set1_epi64x(1));
+        let sign_c = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_srli_epi64(n1, 1), 63));
+        let first = _mm256_or_pd(_mm256_and_pd(swap, cs), _mm256_andnot_pd(swap, sn));
+        let second = _mm256_or_pd(_mm256_and_pd(swap, sn), _mm256_andnot_pd(swap, cs));
+        let s = _mm256_xor_pd(first, sign_s);
+        let c = _mm256_xor_pd(second, sign_c);
+        let (mut so, mut co) = ([0.0f64; 4], [0.0f64; 4]);
+        _mm256_storeu_pd(so.as_mut_ptr(), s);
+        _mm256_storeu_pd(co.as_mut_ptr(), c);
+        (so, co)
     }
 }
 
@@ -407,5 +507,22 @@ mod tests {
         let (s, c) = sin_cos_all([0.5f32, 2.0, 3.0]);
         assert_eq!((s[1], c[1]), 2.0f32.sin_cos());
         assert_eq!((s[2], c[2]), 3.0f32.sin_cos());
+    }
+
+    /// Four lanes give what two pairs give, bit for bit.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    #[test]
+    fn quads_equal_pairs() {
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        for range in [1.0, 100.0, 8e5] {
+            for _ in 0..50_000 {
+                let x: [f64; 4] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * range);
+                let (s, c) = sin_cos_quad(x);
+                let ((s0, s1), (c0, c1)) = sin_cos_pair(x[0], x[1]);
+                let ((s2, s3), (c2, c3)) = sin_cos_pair(x[2], x[3]);
+                assert_eq!(s.map(f64::to_bits), [s0, s1, s2, s3].map(f64::to_bits));
+                assert_eq!(c.map(f64::to_bits), [c0, c1, c2, c3].map(f64::to_bits));
+            }
+        }
     }
 }

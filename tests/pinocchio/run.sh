@@ -13,6 +13,7 @@
 #   PYTHON            the Python that creates the venv  (default python3)
 #   CXX               the C++ compiler                  (default g++)
 #   PIN_CG_FLAGS      flags for the generated C code    (default "-O3 -march=native")
+#   DYNGEN_PIN_RUSTFLAGS  RUSTFLAGS for dyngen's benchmark (default "-C target-cpu=native")
 set -euo pipefail
 
 HERE="$(cd "$(dirname "$0")" && pwd)"
@@ -91,9 +92,14 @@ cargo run --release -q -p robots --example pinocchio_states -- "$WORK/states.csv
 say "Pinocchio"
 (cd "$WORK" && ./stanford_pinocchio states.csv --csv pinocchio.csv "${QUICK[@]}")
 
-# 5. dyngen's benchmark on the same 64 states.
+# 5. dyngen's benchmark on the same 64 states, for this CPU like Pinocchio's
+#    -march=native (DYNGEN_PIN_RUSTFLAGS; an explicit --target keeps the flags off the
+#    macro's host build, so Symbolica is not rebuilt).
 say "dyngen benchmark (Stanford)"
-cargo bench -q -p robots --bench dynamics -- --robot Stanford --csv "$WORK/dyngen.csv" "${QUICK[@]}"
+HOST="$(rustc -vV | sed -n 's/^host: //p')"
+RUSTFLAGS="${DYNGEN_PIN_RUSTFLAGS--C target-cpu=native}" \
+    cargo bench -q --target "$HOST" -p robots --bench dynamics -- \
+    --robot Stanford --csv "$WORK/dyngen.csv" "${QUICK[@]}"
 
 # 6. Side by side.
 say "dyngen vs Pinocchio, Stanford arm, median ns/call"
