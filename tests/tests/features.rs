@@ -167,8 +167,33 @@ dynamics! {
     }
 }
 
+dynamics! {
+    /// The PUMA 560's DH table (Robotics Toolbox, standard DH) with numeric lengths and
+    /// gravity, every inertial parameter symbolic (all 60 standard ones).
+    robot PumaNumeric {
+        gravity: [0, 0, -9.81],
+        joints: [
+            revolute { theta: q1, d: 0, a: 0, alpha: 90deg },
+            revolute { theta: q2, d: 0, a: 0.4318, alpha: 0 },
+            revolute { theta: q3, d: 0.15005, a: 0.0203, alpha: -90deg },
+            revolute { theta: q4, d: 0.4318, a: 0, alpha: 90deg },
+            revolute { theta: q5, d: 0, a: 0, alpha: -90deg },
+            revolute { theta: q6, d: 0, a: 0, alpha: 0 },
+        ],
+    }
+}
+
 #[test]
 fn numeric_lengths_give_the_base_parameter_count() {
+    // The PUMA 560: 36 base parameters out of its 60 standard ones, the count the
+    // identification literature reports for it (rotor inertia and friction apart).
+    assert_eq!(PumaNumeric::PARAMETER_NAMES.len(), 60);
+    assert_eq!(PumaNumeric::K, 36);
+    let p = PumaNumericParams::from_values(
+        random(&PumaNumeric::PARAMETER_NAMES, 8).try_into().expect("length"),
+    );
+    let w = against_numeric::<PumaNumeric, 6, { PumaNumeric::K }>(&p, 20, 8, (0.0, 0.0));
+    assert!(w.mass <= 1e-10 && w.tau <= 1e-10, "{w:?}");
     // With l₁ and g numeric, m₂l₁d₂ and g m₂d₂ are proportional: the four classical
     // base parameters (ZZ₁ + ZZ₂ + m₂l₁² grouped, ZZ₂ grouped, MX₁ + l₁m₂, MX₂).
     assert_eq!(
