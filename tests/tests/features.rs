@@ -190,7 +190,9 @@ fn numeric_lengths_give_the_base_parameter_count() {
     assert_eq!(PumaNumeric::PARAMETER_NAMES.len(), 60);
     assert_eq!(PumaNumeric::K, 36);
     let p = PumaNumericParams::from_values(
-        random(&PumaNumeric::PARAMETER_NAMES, 8).try_into().expect("length"),
+        random(&PumaNumeric::PARAMETER_NAMES, 8)
+            .try_into()
+            .expect("length"),
     );
     let w = against_numeric::<PumaNumeric, 6, { PumaNumeric::K }>(&p, 20, 8, (0.0, 0.0));
     assert!(w.mass <= 1e-10 && w.tau <= 1e-10, "{w:?}");

@@ -702,3 +702,187 @@ fn printed_latex_agrees_with_generated_code() {
     eprintln!("Stanford: printed LaTeX vs generated, worst relative difference {w:e}");
     assert!(w < 1e-12, "Stanford: {w:e}");
 }
+
+/// Reads a coefficient's LaTeX definition (`m_{2}\,\mathrm{cx}_{2}^{2} + I_{zz,2}`): the
+/// grammar of [`Tex`], with parameter names as atoms; a name's markup is stripped
+/// (`\mathrm{cx}_{2}` → `cx2`, `I_{zz,2}` → `Izz2`) and the result looked up.
+struct CoeffTex<'a> {
+    s: &'a [u8],
+    i: usize,
+    var: &'a dyn Fn(&str) -> Option<f64>,
+}
+
+impl CoeffTex<'_> {
+    fn run(text: &str, var: &dyn Fn(&str) -> Option<f64>) -> f64 {
+        let mut t = CoeffTex {
+            s: text.as_bytes(),
+            i: 0,
+            var,
+        };
+        let v = t.sum().unwrap_or_else(|e| panic!("{e} in `{text}`"));
+        t.ws();
+        assert_eq!(t.i, t.s.len(), "trailing LaTeX at {} in `{text}`", t.i);
+        v
+    }
+    fn ws(&mut self) {
+        while self.i < self.s.len() && self.s[self.i] == b' ' {
+            self.i += 1;
+        }
+    }
+    fn lit(&mut self, l: &str) -> bool {
+        self.ws();
+        if self.s[self.i..].starts_with(l.as_bytes()) {
+            self.i += l.len();
+            true
+        } else {
+            false
+        }
+    }
+    fn sum(&mut self) -> Result<f64, String> {
+        let mut v = if self.lit("-") {
+            -self.product()?
+        } else {
+            self.product()?
+        };
+        loop {
+            if self.lit("+") {
+                v += self.product()?;
+            } else if self.lit("-") {
+                v -= self.product()?;
+            } else {
+                return Ok(v);
+            }
+        }
+    }
+    fn product(&mut self) -> Result<f64, String> {
+        let mut v = self.power()?;
+        while self.lit("\\,") {
+            v *= self.power()?;
+        }
+        Ok(v)
+    }
+    fn power(&mut self) -> Result<f64, String> {
+        let v = self.atom()?;
+        if self.lit("^{") {
+            let start = self.i;
+            while self.s[self.i].is_ascii_digit() {
+                self.i += 1;
+            }
+            let n: i32 = std::str::from_utf8(&self.s[start..self.i])
+                .unwrap()
+                .parse()
+                .map_err(|e| format!("{e}"))?;
+            if !self.lit("}") {
+                return Err(format!("expected }} at {}", self.i));
+            }
+            return Ok(v.powi(n));
+        }
+        Ok(v)
+    }
+    fn atom(&mut self) -> Result<f64, String> {
+        self.ws();
+        if self.lit("\\left(") {
+            let v = self.sum()?;
+            return if self.lit("\\right)") {
+                Ok(v)
+            } else {
+                Err(format!("expected \\right) at {}", self.i))
+            };
+        }
+        if self.lit("\\frac{") {
+            let n = self.sum()?;
+            if !self.lit("}{") {
+                return Err(format!("expected }}{{ at {}", self.i));
+            }
+            let d = self.sum()?;
+            if !self.lit("}") {
+                return Err(format!("expected }} at {}", self.i));
+            }
+            return Ok(n / d);
+        }
+        if self.i < self.s.len() && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.') {
+            let start = self.i;
+            while self.i < self.s.len()
+                && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.')
+            {
+                self.i += 1;
+            }
+            return std::str::from_utf8(&self.s[start..self.i])
+                .unwrap()
+                .parse()
+                .map_err(|e| format!("{e}"));
+        }
+        // A name: letters, `\mathrm{…}`, and one `_{…}` subscript.
+        let mut name = String::new();
+        if self.lit("\\mathrm{") {
+            while self.s[self.i] != b'}' {
+                name.push(self.s[self.i] as char);
+                self.i += 1;
+            }
+            self.i += 1;
+        } else {
+            while self.i < self.s.len() && (self.s[self.i].is_ascii_alphanumeric()) {
+                name.push(self.s[self.i] as char);
+                self.i += 1;
+            }
+        }
+        if name.is_empty() {
+            return Err(format!("unexpected LaTeX at {}", self.i));
+        }
+        if self.s[self.i..].starts_with(b"_{") {
+            self.i += 2;
+            while self.s[self.i] != b'}' {
+                if self.s[self.i] != b',' {
+                    name.push(self.s[self.i] as char);
+                }
+                self.i += 1;
+            }
+            self.i += 1;
+        }
+        (self.var)(&name).ok_or(format!("unknown parameter `{name}` at {}", self.i))
+    }
+}
+
+/// Each coefficient's LaTeX definition (`COEFFICIENT_LATEX`), read back and evaluated
+/// at random parameters, equals `coefficients()`.
+#[test]
+fn printed_coefficient_latex_agrees_with_coefficients() {
+    fn check<const NP: usize, const K: usize>(
+        names: &[&str; NP],
+        texts: &[&str; K],
+        coefficients: impl Fn([f64; NP]) -> SVector<f64, K>,
+        seed: u64,
+    ) -> f64 {
+        let mut rng = Rng(seed);
+        let mut worst = 0.0f64;
+        for _ in 0..20 {
+            let values = random_params(names, &mut rng);
+            let var = |n: &str| names.iter().position(|x| *x == n).map(|i| values[i]);
+            let printed: Vec<f64> = texts.iter().map(|t| CoeffTex::run(t, &var)).collect();
+            let a = coefficients(values.clone().try_into().expect("length"));
+            worst = worst.max(rel_err(&printed, a.as_slice(), 1e-300));
+        }
+        worst
+    }
+    let w = check(
+        &Planar2R::PARAMETER_NAMES,
+        &Planar2R::COEFFICIENT_LATEX,
+        |v| Planar2R::coefficients(&robots::Planar2RParams::from_values(v)),
+        30,
+    );
+    assert!(w < 1e-14, "Planar2R: {w:e}");
+    let w = check(
+        &Scara::PARAMETER_NAMES,
+        &Scara::COEFFICIENT_LATEX,
+        |v| Scara::coefficients(&robots::ScaraParams::from_values(v)),
+        31,
+    );
+    assert!(w < 1e-14, "Scara: {w:e}");
+    let w = check(
+        &Stanford::PARAMETER_NAMES,
+        &Stanford::COEFFICIENT_LATEX,
+        |v| Stanford::coefficients(&robots::StanfordParams::from_values(v)),
+        32,
+    );
+    assert!(w < 1e-14, "Stanford: {w:e}");
+}
