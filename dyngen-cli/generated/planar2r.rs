@@ -382,15 +382,15 @@ impl Planar2R {
         ): (T, T, T, T, T, T, T, T);
         let mut o = [T::zero(); 2usize];
         w0 = qd1 * qd1;
-        w1 = qd1 + qd2;
-        w2 = w0 * s2;
-        w3 = w1 * w1;
-        w4 = w2 * a2;
-        w5 = w3 * a2;
+        w1 = w0 * s2;
+        w2 = w1 * a2;
+        w3 = qd1 + qd2;
+        w4 = w3 * w3;
+        w5 = w4 * a2;
         w6 = s2 * w5;
-        w7 = w4 - w6;
+        w7 = w2 - w6;
         o[0] = w7;
-        o[1] = w4;
+        o[1] = w2;
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
@@ -410,12 +410,12 @@ impl Planar2R {
         let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (mut w0, mut w1, mut w2, mut w3, mut w4, mut w5): (T, T, T, T, T, T);
         let mut o = [T::zero(); 2usize];
-        w0 = s1 * s2;
+        w0 = c1 * a4;
         w1 = c1 * c2;
-        w2 = w1 - w0;
-        w3 = c1 * a4;
-        w4 = w2 * a5;
-        w5 = w3 + w4;
+        w2 = s1 * s2;
+        w3 = w1 - w2;
+        w4 = w3 * a5;
+        w5 = w0 + w4;
         o[0] = w5;
         o[1] = w4;
         ::dyngen::nalgebra::SVector::from_array_storage(
@@ -491,34 +491,34 @@ impl Planar2R {
             T,
         );
         let mut o = [T::zero(); 2usize];
-        w0 = qd1 * qd1;
-        w1 = qd1 + qd2;
-        w2 = qdd1 + qdd2;
-        w3 = s1 * s2;
-        w4 = w0 * s2;
-        w5 = c1 * c2;
-        w6 = qdd1 * c2;
-        w7 = w5 - w3;
-        w8 = w4 + w6;
-        w9 = w1 * w1;
-        w10 = a1 - a3;
-        w11 = qdd1 * w10;
-        w12 = c1 * a4;
-        w13 = w11 + w12;
-        w14 = w2 * a3;
-        w15 = w7 * a5;
-        w16 = w14 + w15;
-        w17 = w8 * a2;
-        w18 = w16 + w17;
-        w19 = w13 + w18;
-        w20 = w9 * a2;
-        w21 = w2 * a2;
-        w22 = s2 * w20;
-        w23 = c2 * w21;
-        w24 = w23 - w22;
-        w25 = w19 + w24;
+        w0 = a1 - a3;
+        w1 = qdd1 * w0;
+        w2 = c1 * a4;
+        w3 = w1 + w2;
+        w4 = qdd1 + qdd2;
+        w5 = w4 * a3;
+        w6 = c1 * c2;
+        w7 = s1 * s2;
+        w8 = w6 - w7;
+        w9 = w8 * a5;
+        w10 = w5 + w9;
+        w11 = qd1 * qd1;
+        w12 = w11 * s2;
+        w13 = qdd1 * c2;
+        w14 = w12 + w13;
+        w15 = w14 * a2;
+        w16 = w10 + w15;
+        w17 = w3 + w16;
+        w18 = w4 * a2;
+        w19 = c2 * w18;
+        w20 = qd1 + qd2;
+        w21 = w20 * w20;
+        w22 = w21 * a2;
+        w23 = s2 * w22;
+        w24 = w19 - w23;
+        w25 = w17 + w24;
         o[0] = w25;
-        o[1] = w18;
+        o[1] = w16;
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
@@ -634,30 +634,30 @@ impl Planar2R {
         ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
         let mut o = [T::zero(); 10usize];
         w0 = qd1 * qd1;
-        w1 = qd1 + qd2;
-        w2 = qdd1 + qdd2;
-        w3 = s1 * s2;
-        w4 = w0 * s2;
-        w5 = c1 * c2;
-        w6 = qdd1 * c2;
-        w7 = w5 - w3;
-        w8 = w4 + w6;
-        w9 = w1 * w1;
-        w10 = s2 * w9;
-        w11 = c2 * w2;
-        w12 = w11 - w10;
-        w13 = w8 + w12;
-        w14 = w2 - qdd1;
+        w1 = w0 * s2;
+        w2 = qdd1 * c2;
+        w3 = w1 + w2;
+        w4 = qdd1 + qdd2;
+        w5 = c2 * w4;
+        w6 = qd1 + qd2;
+        w7 = w6 * w6;
+        w8 = s2 * w7;
+        w9 = w5 - w8;
+        w10 = w3 + w9;
+        w11 = w4 - qdd1;
+        w12 = c1 * c2;
+        w13 = s1 * s2;
+        w14 = w12 - w13;
         o[0] = qdd1;
-        o[1] = w13;
-        o[2] = w14;
+        o[1] = w10;
+        o[2] = w11;
         o[3] = c1;
-        o[4] = w7;
+        o[4] = w14;
         o[5] = T::zero();
-        o[6] = w8;
-        o[7] = w2;
+        o[6] = w3;
+        o[7] = w4;
         o[8] = T::zero();
-        o[9] = w7;
+        o[9] = w14;
         ::dyngen::nalgebra::SMatrix::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([
                 [o[0], o[5]],
