@@ -4,8 +4,16 @@
 # Needs valgrind. Not part of CI.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-cargo build --release -q -p robots --example instructions
-bin=target/release/examples/instructions
+# DYNGEN_INSTR_RUSTFLAGS="-C target-cpu=x86-64-v3" measures an AVX2 build (valgrind
+# 3.19 has no AVX-512, so not target-cpu=native on such a CPU).
+if [[ -n "${DYNGEN_INSTR_RUSTFLAGS:-}" ]]; then
+    host="$(rustc -vV | sed -n 's/^host: //p')"
+    RUSTFLAGS="$DYNGEN_INSTR_RUSTFLAGS" cargo build --release -q --target "$host" -p robots --example instructions
+    bin="target/$host/release/examples/instructions"
+else
+    cargo build --release -q -p robots --example instructions
+    bin=target/release/examples/instructions
+fi
 calls=100000
 total() {
     valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" "$1" "$2" 2>&1 \
