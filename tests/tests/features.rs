@@ -294,3 +294,84 @@ fn tool_offset_reaches_the_model_and_the_pose() {
         }
     }
 }
+
+dynamics! {
+    /// A twist angle and a joint offset given as parameters: they sit inside sines and
+    /// cosines, so the Newton–Euler form does not apply and the expanded forms are used.
+    robot SymbolicTwist {
+        gravity: [0, 0, -g0],
+        joints: [
+            revolute { theta: q1, d: d1, a: a1, alpha: al1 },
+            revolute { theta: q2 + th2, d: 0, a: a2, alpha: 90deg },
+            prismatic { theta: 0, d: q3, a: 0, alpha: 0 },
+        ],
+    }
+}
+
+dynamics! {
+    /// One joint (the scalar sin/cos path) and a purely prismatic arm (none at all).
+    robot Pendulum {
+        gravity: [0, -g0, 0],
+        joints: [revolute { theta: q1, d: 0, a: l1, alpha: 0 }],
+    }
+}
+
+dynamics! {
+    robot Gantry {
+        gravity: [0, 0, -g0],
+        joints: [
+            prismatic { theta: 0, d: q1, a: 0, alpha: -90deg },
+            prismatic { theta: -90deg, d: q2, a: 0, alpha: -90deg },
+            prismatic { theta: 0, d: q3, a: 0, alpha: 0 },
+        ],
+    }
+}
+
+/// The general paths against the numeric reference: parameters inside trigonometric
+/// functions (expanded forms), one joint, no revolute joint.
+#[test]
+fn symbolic_twist_one_joint_and_no_revolute_joint() {
+    for seed in 40..43 {
+        let p = SymbolicTwistParams::from_values(
+            random(&SymbolicTwist::PARAMETER_NAMES, seed)
+                .try_into()
+                .expect("length"),
+        );
+        let w = against_numeric::<SymbolicTwist, 3, { SymbolicTwist::K }>(&p, 40, seed, (0.1, 0.8));
+        assert!(
+            w.mass <= 1e-10 && w.gravity <= 1e-10 && w.coriolis <= 1e-10 && w.tau <= 1e-10,
+            "{w:?}"
+        );
+        let ex = extended::<SymbolicTwist, 3, { SymbolicTwist::K }>(&p, 40, seed, (0.1, 0.8));
+        assert!(ex.forward_inverse < 1e-9 && ex.regressor < 1e-12, "{ex:?}");
+        let p = PendulumParams::from_values(
+            random(&Pendulum::PARAMETER_NAMES, seed)
+                .try_into()
+                .expect("length"),
+        );
+        let w = against_numeric::<Pendulum, 1, { Pendulum::K }>(&p, 40, seed, (0.0, 0.0));
+        // One revolute joint: M is constant, so C = 0 exactly (the numeric reference's
+        // c is rounding residue, so its relative comparison means nothing).
+        assert!(
+            w.mass <= 1e-12 && w.gravity <= 1e-12 && w.tau <= 1e-12,
+            "{w:?}"
+        );
+        let a = Pendulum::coefficients(&p);
+        let q = nalgebra::SVector::<f64, 1>::new(0.7);
+        let qd = nalgebra::SVector::<f64, 1>::new(-1.3);
+        assert_eq!(Pendulum::coriolis_vector(&q, &qd, &a)[0], 0.0);
+        assert_eq!(Pendulum::coriolis_matrix(&q, &qd, &a)[(0, 0)], 0.0);
+        let p = GantryParams::from_values(
+            random(&Gantry::PARAMETER_NAMES, seed)
+                .try_into()
+                .expect("length"),
+        );
+        let w = against_numeric::<Gantry, 3, { Gantry::K }>(&p, 40, seed, (0.1, 1.0));
+        assert!(
+            w.mass <= 1e-12 && w.gravity <= 1e-12 && w.coriolis <= 1e-12 && w.tau <= 1e-12,
+            "{w:?}"
+        );
+        let ex = extended::<Gantry, 3, { Gantry::K }>(&p, 40, seed, (0.1, 1.0));
+        assert!(ex.forward_inverse < 1e-9 && ex.regressor < 1e-12, "{ex:?}");
+    }
+}
