@@ -170,12 +170,14 @@ impl Planar2R {
         ("gravity", 9usize, 3usize, 4usize, 2usize),
         ("inverse_dynamics", 30usize, 13usize, 15usize, 11usize),
     ];
-    /// Operation counts per generated function, `(name, expanded, emitted)`, each
+    /// Operation counts per generated function (`mass_matrix`, `coriolis_matrix`,
+    /// `coriolis_vector`, `gravity`, `inverse_dynamics`, `nonlinear_effects` and,
+    /// in the Newton–Euler form, `regressor`), `(name, expanded, emitted)`, each
     /// `[multiplications, additions, divisions, sin_cos calls]`: `expanded` evaluates
     /// the expanded entries term by term, `emitted` is the generated code after
     /// common subexpressions (negations count as additions; friction terms are
     /// counted term by term).
-    pub const OPERATIONS: [(&'static str, [usize; 4], [usize; 4]); 6usize] = [
+    pub const OPERATIONS: [(&'static str, [usize; 4], [usize; 4]); 7usize] = [
         (
             "mass_matrix",
             [4usize, 3usize, 0usize, 1usize],
@@ -196,6 +198,11 @@ impl Planar2R {
             "inverse_dynamics",
             [30usize, 13usize, 0usize, 2usize],
             [15usize, 11usize, 0usize, 2usize],
+        ),
+        (
+            "nonlinear_effects",
+            [19usize, 6usize, 0usize, 2usize],
+            [10usize, 5usize, 0usize, 2usize],
         ),
         (
             "regressor",
@@ -418,6 +425,57 @@ impl Planar2R {
         w5 = w0 + w4;
         o[0] = w5;
         o[1] = w4;
+        ::dyngen::nalgebra::SVector::from_array_storage(
+            ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
+        )
+    }
+    /// The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0
+    /// less friction; the bias term of computed-torque control), in one program.
+    #[inline]
+    pub fn nonlinear_effects<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        let [q1, q2] = q.data.0[0];
+        let [qd1, qd2] = qd.data.0[0];
+        let [_, a2, _, a4, a5] = a.data.0[0];
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
+        let (
+            mut w0,
+            mut w1,
+            mut w2,
+            mut w3,
+            mut w4,
+            mut w5,
+            mut w6,
+            mut w7,
+            mut w8,
+            mut w9,
+            mut w10,
+            mut w11,
+            mut w12,
+            mut w13,
+            mut w14,
+        ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+        let mut o = [T::zero(); 2usize];
+        w0 = c1 * a4;
+        w1 = c1 * c2;
+        w2 = s1 * s2;
+        w3 = w1 - w2;
+        w4 = w3 * a5;
+        w5 = qd1 * qd1;
+        w6 = w5 * s2;
+        w7 = w6 * a2;
+        w8 = w4 + w7;
+        w9 = w0 + w8;
+        w10 = qd1 + qd2;
+        w11 = w10 * w10;
+        w12 = w11 * a2;
+        w13 = s2 * w12;
+        w14 = w9 - w13;
+        o[0] = w14;
+        o[1] = w8;
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
@@ -718,6 +776,13 @@ impl ::dyngen::Dynamics<2usize, 5usize> for Planar2R {
         a: &::dyngen::nalgebra::SVector<f64, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
         Planar2R::gravity(q, a)
+    }
+    fn nonlinear_effects(
+        q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+        a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
+        Planar2R::nonlinear_effects(q, qd, a)
     }
     fn inverse_dynamics(
         q: &::dyngen::nalgebra::SVector<f64, 2usize>,

@@ -41,6 +41,16 @@ pub trait Dynamics<const N: usize, const K: usize> {
     ) -> SVector<f64, N>;
     /// The gravity vector g(q) = ∂U/∂q.
     fn gravity(q: &SVector<f64, N>, a: &SVector<f64, K>) -> SVector<f64, N>;
+    /// The nonlinear effects C(q, q̇) q̇ + g(q) (no friction): τ for q̈ = 0 without
+    /// friction, the bias of computed-torque control. Generated code computes it in
+    /// one program; the default adds the two functions.
+    fn nonlinear_effects(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        a: &SVector<f64, K>,
+    ) -> SVector<f64, N> {
+        Self::coriolis_vector(q, qd, a) + Self::gravity(q, a)
+    }
     /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
     fn inverse_dynamics(
         q: &SVector<f64, N>,

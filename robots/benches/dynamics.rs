@@ -446,11 +446,10 @@ impl Bench {
             numeric: None,
         });
 
-        // C q̇ + g (Pinocchio's nonLinearEffects): two generated calls, against RNEA
-        // with q̈ = 0.
+        // C q̇ + g (Pinocchio's nonLinearEffects): `nonlinear_effects`, one program,
+        // against RNEA with q̈ = 0.
         let t = time(cfg, &ring, |s| {
-            let a = black_box(&a);
-            R::coriolis_vector(&s.q, &s.qd, a) + R::gravity(&s.q, a)
+            R::nonlinear_effects(&s.q, &s.qd, black_box(&a))
         });
         let tn = time(cfg, &ring, |s| {
             dyngen::numeric::inverse_dynamics(
@@ -462,9 +461,7 @@ impl Bench {
         });
         let e = worst(&|s| {
             (
-                (R::coriolis_vector(&s.q, &s.qd, &a) + R::gravity(&s.q, &a))
-                    .as_slice()
-                    .to_vec(),
+                R::nonlinear_effects(&s.q, &s.qd, &a).as_slice().to_vec(),
                 num(dyngen::numeric::inverse_dynamics(
                     &model,
                     s.q.as_slice(),
@@ -475,7 +472,7 @@ impl Bench {
         });
         self.rows.push(Row {
             robot,
-            function: "coriolis_vector + gravity",
+            function: "nonlinear_effects",
             generated: t,
             numeric: Some(("numeric::inverse_dynamics, q̈ = 0 (RNEA)", tn, e)),
         });
@@ -514,7 +511,7 @@ impl Bench {
             );
         }
         println!(
-            "`coriolis_vector + gravity` is C(q, q̇) q̇ + g(q) by two generated calls (Pinocchio's nonLinearEffects); \
+            "`nonlinear_effects` is C(q, q̇) q̇ + g(q) in one generated program (Pinocchio's nonLinearEffects); \
              its reference is numeric RNEA with q̈ = 0. Total time {:.1} s.",
             self.started.elapsed().as_secs_f64()
         );

@@ -13,11 +13,12 @@ dyngen is faster.
 import csv
 import sys
 
+# (dyngen's function, Pinocchio's row name in its CSV, label, Pinocchio's call)
 FUNCTIONS = [
-    ("inverse_dynamics", "τ = M q̈ + C q̇ + g", "rnea"),
-    ("mass_matrix", "M(q)", "crba"),
-    ("gravity", "g(q)", "computeGeneralizedGravity"),
-    ("coriolis_vector + gravity", "C q̇ + g", "nonLinearEffects"),
+    ("inverse_dynamics", "inverse_dynamics", "τ = M q̈ + C q̇ + g", "rnea"),
+    ("mass_matrix", "mass_matrix", "M(q)", "crba"),
+    ("gravity", "gravity", "g(q)", "computeGeneralizedGravity"),
+    ("nonlinear_effects", "coriolis_vector + gravity", "C q̇ + g", "nonLinearEffects"),
 ]
 
 
@@ -51,12 +52,12 @@ def main():
           " | dyngen / Pin. codegen | dyngen / Pin. codegen raw |")
     print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     notes = []
-    for function, label, pin_name in FUNCTIONS:
+    for function, pin_function, label, pin_name in FUNCTIONS:
         g = best(dyn, function, "dyngen_generated")
         n = best(dyn, function, "dyngen_numeric")
-        pn = best(pin, function, "pinocchio_numeric")
-        pc = best(pin, function, "pinocchio_codegen")
-        pr = best(pin, function, "pinocchio_codegen_raw")
+        pn = best(pin, pin_function, "pinocchio_numeric")
+        pc = best(pin, pin_function, "pinocchio_codegen")
+        pr = best(pin, pin_function, "pinocchio_codegen_raw")
         if pn is not None and pn.get("what"):
             name = pn["what"]
         else:
@@ -67,7 +68,7 @@ def main():
             notes.append(f"no Pinocchio codegen timing for {function}")
     print()
     print("All numbers are median ns/call; ratios below 1 mean dyngen's generated code is faster.")
-    print("`coriolis_vector + gravity` on dyngen's side is two generated calls (coriolis_vector, gravity).")
+    print("`nonlinear_effects` on dyngen's side is C q̇ + g in one generated program.")
     print("Pinocchio's crba fills the upper triangle only; dyngen's mass_matrix fills all 36 entries.")
     for note in notes:
         print(f"Note: {note}.")

@@ -344,6 +344,16 @@ fn symbolic_twist_one_joint_and_no_revolute_joint() {
         );
         let ex = extended::<SymbolicTwist, 3, { SymbolicTwist::K }>(&p, 40, seed, (0.1, 0.8));
         assert!(ex.forward_inverse < 1e-9 && ex.regressor < 1e-12, "{ex:?}");
+        // The expanded form of C q̇ + g (Newton–Euler does not apply here).
+        let a = SymbolicTwist::coefficients(&p);
+        let model = SymbolicTwist::model(&p);
+        let mut rng = Rng(seed);
+        for _ in 0..20 {
+            let (q, qd, _) = random_state::<3>(&model, &mut rng, (0.1, 0.8));
+            let h = SymbolicTwist::nonlinear_effects(&q, &qd, &a);
+            let two = SymbolicTwist::coriolis_vector(&q, &qd, &a) + SymbolicTwist::gravity(&q, &a);
+            assert!(rel_err(h.as_slice(), two.as_slice(), 1e-300) < 1e-12);
+        }
         let p = PendulumParams::from_values(
             random(&Pendulum::PARAMETER_NAMES, seed)
                 .try_into()

@@ -43,6 +43,29 @@ macro_rules! robot_tests {
                 }
             }
 
+            /// `nonlinear_effects` (one program) against `dyngen::numeric`'s C q̇ + g and
+            /// against the generated `coriolis_vector` + `gravity`.
+            #[test]
+            fn nonlinear_effects_are_c_plus_g() {
+                let p = $params;
+                let model = R::model(&p);
+                let a = R::coefficients(&p);
+                let mut rng = Rng(55);
+                let mut worst = (0.0f64, 0.0f64);
+                for _ in 0..100 {
+                    let (q, qd, _) = random_state::<N>(&model, &mut rng, $stroke);
+                    let h = R::nonlinear_effects(&q, &qd, &a);
+                    let c = dyngen::numeric::coriolis_vector(&model, q.as_slice(), qd.as_slice())
+                        .expect("lengths");
+                    let g = dyngen::numeric::gravity(&model, q.as_slice()).expect("lengths");
+                    let want: Vec<f64> = c.iter().zip(&g).map(|(c, g)| c + g).collect();
+                    let two = R::coriolis_vector(&q, &qd, &a) + R::gravity(&q, &a);
+                    worst.0 = worst.0.max(rel_err(h.as_slice(), &want, 1e-300));
+                    worst.1 = worst.1.max(rel_err(h.as_slice(), two.as_slice(), 1e-300));
+                }
+                assert!(worst.0 < 1e-10 && worst.1 < 1e-12, "{worst:?}");
+            }
+
             #[test]
             fn physical_properties() {
                 let ph = physics::<R, N, K>(&$params, 100, 5, $stroke);

@@ -819,6 +819,12 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             .collect();
         quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
     };
+    let nle_body = program_body(
+        d,
+        &d.programs.nonlinear_effects,
+        &["q", "qd", "a"],
+        |o, _| vector(o),
+    );
     lap("function bodies");
     let regressor_body = match &d.programs.regressor {
         Some(prog) if !monomial => program_body(d, prog, &["q", "qd", "qdd"], |o, used| {
@@ -1016,6 +1022,17 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             },
         ),
     ];
+    let nle_expanded = {
+        let (cm, ca) = naive_counts(&d.coriolis_vector);
+        let (gm, ga) = naive_counts(&d.gravity);
+        (cm + gm, ca + ga + n)
+    };
+    full_rows.push((
+        "nonlinear_effects",
+        nle_expanded,
+        &pr.nonlinear_effects,
+        (0, 0),
+    ));
     if let Some(reg) = &pr.regressor {
         // Expanded: every entry Y_ik = ∂τ_i/∂a_k term by term.
         let a0 = d.a_start();
@@ -1191,7 +1208,9 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             /// `(name, mul, add)` of the expanded entries evaluated term by term, then
             /// `(mul, add)` of the emitted code; plus one `sin_cos` per revolute joint.
             pub const OPERATION_COUNTS: [(&'static str, usize, usize, usize, usize); 5] = [#(#op_rows),*];
-            /// Operation counts per generated function, `(name, expanded, emitted)`, each
+            /// Operation counts per generated function (`mass_matrix`, `coriolis_matrix`,
+            /// `coriolis_vector`, `gravity`, `inverse_dynamics`, `nonlinear_effects` and,
+            /// in the Newton–Euler form, `regressor`), `(name, expanded, emitted)`, each
             /// `[multiplications, additions, divisions, sin_cos calls]`: `expanded` evaluates
             /// the expanded entries term by term, `emitted` is the generated code after
             /// common subexpressions (negations count as additions; friction terms are
@@ -1235,6 +1254,12 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             #[inline]
             pub fn gravity<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #gravity_body
+            }
+            /// The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0
+            /// less friction; the bias term of computed-torque control), in one program.
+            #[inline]
+            pub fn nonlinear_effects<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
+                #nle_body
             }
             /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
             #[inline]
@@ -1298,6 +1323,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             fn coriolis_matrix(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SMatrix<f64, #n, #n> { #model::coriolis_matrix(q, qd, a) }
             fn coriolis_vector(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::coriolis_vector(q, qd, a) }
             fn gravity(q: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::gravity(q, a) }
+            fn nonlinear_effects(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::nonlinear_effects(q, qd, a) }
             fn inverse_dynamics(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, qdd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::inverse_dynamics(q, qd, qdd, a) }
             ::dyngen::__with_alloc! { fn model(p: &#params) -> ::dyngen::Model { #model::model(p) } }
             fn friction(qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::friction(qd, a) }

@@ -112,6 +112,8 @@ pub struct Programs {
     pub coriolis_vector: optimize::Program,
     /// g(q): N outputs.
     pub gravity: optimize::Program,
+    /// C q̇ + g: N outputs.
+    pub nonlinear_effects: optimize::Program,
     /// τ without friction. When `inverse_dynamics_direct` is false (the expanded
     /// form), the outputs are M's upper triangle (row-major), then C q̇, then g, and
     /// τ_i = Σ_j M_ij q̈_j + c_i + g_i is assembled by `emit`; when true (the
@@ -421,10 +423,11 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         };
         newton_euler::program(&st, dyn_coefficients, l2.tail, terms)
     };
-    let (ne_tau, ne_c, ne_g) = (
+    let (ne_tau, ne_c, ne_g, ne_nle) = (
         ne(true, true, true),
         ne(true, false, false),
         ne(false, false, true),
+        ne(true, false, true),
     );
     lap("Newton–Euler programs");
     let size = |p: &optimize::Program| {
@@ -469,6 +472,13 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             None => optimize::program(&l2, &cvec)?,
         },
         gravity: smaller(optimize::program(&l2, &gravity)?, ne_g),
+        nonlinear_effects: match ne_nle {
+            Some(p) => p,
+            None => {
+                let sums: Vec<Poly> = cvec.iter().zip(&gravity).map(|(c, g)| c + g).collect();
+                optimize::program(&l2, &sums)?
+            }
+        },
         inverse_dynamics,
         inverse_dynamics_direct,
         regressor: newton_euler::regressor_program(&st, dyn_coefficients, kk),
