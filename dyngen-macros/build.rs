@@ -2,41 +2,12 @@
 //! of the derivation cache (`dyngen::cache`; dyngen's build script does the same for
 //! the engine): changed expansion code must never serve what an older one emitted.
 
-use std::path::{Path, PathBuf};
-
-fn files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            files(&path, out);
-        } else {
-            out.push(path);
-        }
-    }
-}
+include!("../dyngen/source_hash.rs");
 
 fn main() {
-    println!("cargo:rerun-if-changed=src");
-    println!("cargo:rerun-if-changed=build.rs");
-    let mut list = Vec::new();
-    files(Path::new("src"), &mut list);
-    list.sort();
-    // FNV-1a, 64 bits, over (path, length, contents) of every file.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut feed = |bytes: &[u8]| {
-        for b in bytes {
-            h ^= u64::from(*b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    for path in &list {
-        let text = std::fs::read(path).unwrap_or_default();
-        feed(path.to_string_lossy().as_bytes());
-        feed(&(text.len() as u64).to_le_bytes());
-        feed(&text);
-    }
-    println!("cargo:rustc-env=DYNGEN_MACRO_SOURCE_HASH={h:016x}");
+    println!("cargo:rerun-if-changed=../dyngen/source_hash.rs");
+    println!(
+        "cargo:rustc-env=DYNGEN_MACRO_SOURCE_HASH={:016x}",
+        source_hash()
+    );
 }

@@ -1,8 +1,10 @@
-//! The printed formulas (`*_FORMULAS`) read back: a small evaluator written here parses
-//! the text and evaluates it; the 2R arm's must equal the textbook closed forms of
-//! DESIGN.md, and every printed entry of M, c and g of several robots must agree with
-//! the generated functions at random states (the text must not drift from the code).
+//! The printed formulas (`*_FORMULAS`, `*_LATEX`) read back: two small evaluators
+//! written here (text and LaTeX) parse and evaluate them; the 2R arm's must equal the
+//! textbook closed forms of DESIGN.md, every printed entry of M, C, c and g of several
+//! robots must agree with the generated functions at random states, and every printed
+//! coefficient definition with `coefficients()` (the text must not drift from the code).
 
+use dyngen::Dynamics;
 use dyngen_tests::*;
 use nalgebra::{SMatrix, SVector};
 use robots::{Planar2R, Scara, Stanford};
@@ -162,6 +164,25 @@ fn eval(text: &str, q: &[f64], qd: &[f64], a: &[f64]) -> f64 {
 
 #[test]
 fn the_evaluator_reads_what_it_should() {
+    assert_eq!(
+        Tex::run(
+            "2\\,a_{2}\\,\\cos(q_{1}+q_{2})",
+            &state(&[0.5, 0.25], &[], &[0.0, 3.0])
+        ),
+        6.0 * 0.75f64.cos()
+    );
+    assert_eq!(
+        Tex::run("\\frac{1}{2}\\,\\dot q_{1}^{2}", &state(&[], &[3.0], &[])),
+        4.5
+    );
+    assert_eq!(
+        Tex::run("2\\,\\mathrm{cx}_{2}\\,I_{zz,1}", &|n: &str| match n {
+            "cx2" => Some(3.0),
+            "Izz1" => Some(0.5),
+            _ => None,
+        }),
+        3.0
+    );
     let v = |s: &str| eval(s, &[0.5, -0.25], &[2.0, 3.0], &[1.5]);
     assert_eq!(v("1/2*a1*qd1^2"), 0.5 * 1.5 * 4.0);
     assert_eq!(v("-a1*(qd1 - qd2)"), 1.5);
@@ -227,128 +248,97 @@ fn planar2r_printed_equals_textbook_closed_forms() {
     }
 }
 
-/// Every printed entry of M, c, g against the generated functions, at random states
-/// and random coefficients (every entry is linear in a, so any a tests the text).
-#[allow(clippy::type_complexity)]
-fn printed_agree<const N: usize, const K: usize>(
-    formulas: (&[&str], &[&str], &[&str]),
-    mass: fn(&SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
-    cvec: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
-    grav: fn(&SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
+/// M, C, c and g entry by entry (row-major), as printed in one style.
+type Printed<'a> = [&'a [&'a str]; 4];
+
+/// Every printed entry of M, C, c and g (`eval` reads one style) against the generated
+/// functions, at random states and random coefficients (every entry is linear in a,
+/// so any a tests the text): the worst relative difference.
+fn entries_agree<R: Dynamics<N, K>, const N: usize, const K: usize>(
+    printed: Printed,
+    eval: impl Fn(&str, &dyn Fn(&str) -> Option<f64>) -> f64,
     seed: u64,
 ) -> f64 {
-    let (mf, cf, gf) = formulas;
-    assert_eq!((mf.len(), cf.len(), gf.len()), (N * N, N, N));
+    let [mf, cmf, cf, gf] = printed;
+    assert_eq!(
+        (mf.len(), cmf.len(), cf.len(), gf.len()),
+        (N * N, N * N, N, N)
+    );
+    let row_major =
+        |m: SMatrix<f64, N, N>| -> Vec<f64> { (0..N * N).map(|x| m[(x / N, x % N)]).collect() };
     let mut rng = Rng(seed);
     let mut worst = 0.0f64;
     for _ in 0..50 {
         let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
         let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
         let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
-        let (qs, qds, as_) = (q.as_slice(), qd.as_slice(), a.as_slice());
-        let m = mass(&q, &a);
-        // Row-major formulas against nalgebra's column-major storage.
-        let pm: Vec<f64> = mf.iter().map(|t| eval(t, qs, qds, as_)).collect();
-        let rm: Vec<f64> = (0..N * N).map(|x| m[(x / N, x % N)]).collect();
-        let pc: Vec<f64> = cf.iter().map(|t| eval(t, qs, qds, as_)).collect();
-        let pg: Vec<f64> = gf.iter().map(|t| eval(t, qs, qds, as_)).collect();
+        let var = state(q.as_slice(), qd.as_slice(), a.as_slice());
+        let ev = |ts: &[&str]| -> Vec<f64> { ts.iter().map(|t| eval(t, &var)).collect() };
         worst = worst
-            .max(rel_err(&pm, &rm, 1e-300))
-            .max(rel_err(&pc, cvec(&q, &qd, &a).as_slice(), 1e-300))
-            .max(rel_err(&pg, grav(&q, &a).as_slice(), 1e-300));
+            .max(rel_err(&ev(mf), &row_major(R::mass_matrix(&q, &a)), 1e-300))
+            .max(rel_err(
+                &ev(cmf),
+                &row_major(R::coriolis_matrix(&q, &qd, &a)),
+                1e-300,
+            ))
+            .max(rel_err(
+                &ev(cf),
+                R::coriolis_vector(&q, &qd, &a).as_slice(),
+                1e-300,
+            ))
+            .max(rel_err(&ev(gf), R::gravity(&q, &a).as_slice(), 1e-300));
     }
     worst
 }
 
+fn text(t: &str, var: &dyn Fn(&str) -> Option<f64>) -> f64 {
+    Eval::run(t, var).unwrap_or_else(|e| panic!("{e}: `{t}`"))
+}
+
+fn tex(t: &str, var: &dyn Fn(&str) -> Option<f64>) -> f64 {
+    Tex::run(t, var)
+}
+
+/// The printed text and LaTeX of M, C, c and g of three arms against their functions.
 #[test]
 fn printed_formulas_agree_with_generated_code() {
-    let w = printed_agree::<2, 5>(
-        (
-            &Planar2R::MASS_MATRIX_FORMULAS,
-            &Planar2R::CORIOLIS_VECTOR_FORMULAS,
-            &Planar2R::GRAVITY_FORMULAS,
-        ),
-        Planar2R::mass_matrix,
-        Planar2R::coriolis_vector,
-        Planar2R::gravity,
-        1,
-    );
-    eprintln!("Planar2R: printed vs generated, worst relative difference {w:e}");
-    assert!(w < 1e-12, "Planar2R: {w:e}");
-    let w = printed_agree::<4, { Scara::K }>(
-        (
-            &Scara::MASS_MATRIX_FORMULAS,
-            &Scara::CORIOLIS_VECTOR_FORMULAS,
-            &Scara::GRAVITY_FORMULAS,
-        ),
-        Scara::mass_matrix,
-        Scara::coriolis_vector,
-        Scara::gravity,
-        2,
-    );
-    eprintln!("Scara: printed vs generated, worst relative difference {w:e}");
-    assert!(w < 1e-12, "Scara: {w:e}");
-    let w = printed_agree::<6, { Stanford::K }>(
-        (
-            &Stanford::MASS_MATRIX_FORMULAS,
-            &Stanford::CORIOLIS_VECTOR_FORMULAS,
-            &Stanford::GRAVITY_FORMULAS,
-        ),
-        Stanford::mass_matrix,
-        Stanford::coriolis_vector,
-        Stanford::gravity,
-        3,
-    );
-    eprintln!("Stanford: printed vs generated, worst relative difference {w:e}");
-    assert!(w < 1e-12, "Stanford: {w:e}");
-}
-
-/// Every printed entry of the Christoffel C(q, q̇) against `coriolis_matrix`.
-#[allow(clippy::type_complexity)]
-fn printed_c_agree<const N: usize, const K: usize>(
-    formulas: &[&str],
-    cmat: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
-    seed: u64,
-) -> f64 {
-    assert_eq!(formulas.len(), N * N);
-    let mut rng = Rng(seed);
-    let mut worst = 0.0f64;
-    for _ in 0..50 {
-        let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
-        let c = cmat(&q, &qd, &a);
-        let pc: Vec<f64> = formulas
-            .iter()
-            .map(|t| eval(t, q.as_slice(), qd.as_slice(), a.as_slice()))
-            .collect();
-        let rc: Vec<f64> = (0..N * N).map(|x| c[(x / N, x % N)]).collect();
-        worst = worst.max(rel_err(&pc, &rc, 1e-300));
+    macro_rules! check {
+        ($robot:ty, $seed:expr) => {{
+            let w_text = entries_agree::<$robot, { <$robot>::N }, { <$robot>::K }>(
+                [
+                    &<$robot>::MASS_MATRIX_FORMULAS,
+                    &<$robot>::CORIOLIS_MATRIX_FORMULAS,
+                    &<$robot>::CORIOLIS_VECTOR_FORMULAS,
+                    &<$robot>::GRAVITY_FORMULAS,
+                ],
+                text,
+                $seed,
+            );
+            let w_tex = entries_agree::<$robot, { <$robot>::N }, { <$robot>::K }>(
+                [
+                    &<$robot>::MASS_MATRIX_LATEX,
+                    &<$robot>::CORIOLIS_MATRIX_LATEX,
+                    &<$robot>::CORIOLIS_VECTOR_LATEX,
+                    &<$robot>::GRAVITY_LATEX,
+                ],
+                tex,
+                $seed + 1,
+            );
+            eprintln!(
+                "{}: printed vs generated, worst relative difference {w_text:e} (text), {w_tex:e} (LaTeX)",
+                stringify!($robot)
+            );
+            assert!(w_text < 1e-12 && w_tex < 1e-12, "{}: {w_text:e} {w_tex:e}", stringify!($robot));
+        }};
     }
-    worst
+    check!(Planar2R, 1);
+    check!(Scara, 3);
+    check!(Stanford, 5);
 }
 
+/// The 2R arm's printed C as in DESIGN.md.
 #[test]
-fn printed_coriolis_matrix_agrees_with_generated_code() {
-    let w = printed_c_agree::<2, 5>(
-        &Planar2R::CORIOLIS_MATRIX_FORMULAS,
-        Planar2R::coriolis_matrix,
-        4,
-    );
-    assert!(w < 1e-12, "Planar2R: {w:e}");
-    let w = printed_c_agree::<4, { Scara::K }>(
-        &Scara::CORIOLIS_MATRIX_FORMULAS,
-        Scara::coriolis_matrix,
-        5,
-    );
-    assert!(w < 1e-12, "Scara: {w:e}");
-    let w = printed_c_agree::<6, { Stanford::K }>(
-        &Stanford::CORIOLIS_MATRIX_FORMULAS,
-        Stanford::coriolis_matrix,
-        6,
-    );
-    eprintln!("Stanford: printed C vs generated, worst relative difference {w:e}");
-    assert!(w < 1e-12, "Stanford: {w:e}");
+fn planar2r_printed_coriolis_matrix_is_the_textbook() {
     // The 2R arm's C as in DESIGN.md: C11 = −a2 s2 q̇2, C12 = −a2 s2 (q̇1 + q̇2),
     // C21 = a2 s2 q̇1, C22 = 0 (checked as values: the text's form is the printer's).
     let mut rng = Rng(9);
@@ -371,74 +361,82 @@ fn printed_coriolis_matrix_agrees_with_generated_code() {
     }
 }
 
-/// Each printed coefficient definition (`COEFFICIENT_EXPRESSIONS`, in the physical
-/// parameters) evaluated at random parameters equals `coefficients()`.
+/// Each printed coefficient definition, as text (`COEFFICIENT_EXPRESSIONS`) and as
+/// LaTeX (`COEFFICIENT_LATEX`), evaluated at random parameters, equals
+/// `coefficients()`; the worst relative differences (text, LaTeX).
+fn coefficients_agree<const NP: usize, const K: usize>(
+    names: &[&str; NP],
+    (texts, latex): (&[&str; K], &[&str; K]),
+    coefficients: impl Fn([f64; NP]) -> SVector<f64, K>,
+    seed: u64,
+) -> (f64, f64) {
+    let mut rng = Rng(seed);
+    let mut worst = (0.0f64, 0.0f64);
+    for _ in 0..20 {
+        let values = random_params(names, &mut rng);
+        let var = |n: &str| names.iter().position(|x| *x == n).map(|i| values[i]);
+        let a = coefficients(values.clone().try_into().expect("length"));
+        let text: Vec<f64> = texts
+            .iter()
+            .map(|t| Eval::run(t, &var).unwrap_or_else(|e| panic!("{e}: `{t}`")))
+            .collect();
+        let tex: Vec<f64> = latex.iter().map(|t| Tex::run(t, &var)).collect();
+        worst.0 = worst.0.max(rel_err(&text, a.as_slice(), 1e-300));
+        worst.1 = worst.1.max(rel_err(&tex, a.as_slice(), 1e-300));
+    }
+    worst
+}
+
 #[test]
 fn printed_coefficient_definitions_agree_with_coefficients() {
-    fn check<const NP: usize, const K: usize>(
-        names: &[&str; NP],
-        texts: &[&str; K],
-        coefficients: impl Fn([f64; NP]) -> SVector<f64, K>,
-        seed: u64,
-    ) -> f64 {
-        let mut rng = Rng(seed);
-        let mut worst = 0.0f64;
-        for _ in 0..20 {
-            let values = random_params(names, &mut rng);
-            let var = |n: &str| names.iter().position(|x| *x == n).map(|i| values[i]);
-            let printed: Vec<f64> = texts
-                .iter()
-                .map(|t| Eval::run(t, &var).unwrap_or_else(|e| panic!("{e}: `{t}`")))
-                .collect();
-            let a = coefficients(values.clone().try_into().expect("length"));
-            worst = worst.max(rel_err(&printed, a.as_slice(), 1e-300));
-        }
-        worst
-    }
-    let w = check(
+    let w = coefficients_agree(
         &Planar2R::PARAMETER_NAMES,
-        &Planar2R::COEFFICIENT_EXPRESSIONS,
+        (
+            &Planar2R::COEFFICIENT_EXPRESSIONS,
+            &Planar2R::COEFFICIENT_LATEX,
+        ),
         |v| Planar2R::coefficients(&robots::Planar2RParams::from_values(v)),
         10,
     );
-    assert!(w < 1e-14, "Planar2R: {w:e}");
-    let w = check(
+    assert!(w.0 < 1e-14 && w.1 < 1e-14, "Planar2R: {w:?}");
+    let w = coefficients_agree(
         &Scara::PARAMETER_NAMES,
-        &Scara::COEFFICIENT_EXPRESSIONS,
+        (&Scara::COEFFICIENT_EXPRESSIONS, &Scara::COEFFICIENT_LATEX),
         |v| Scara::coefficients(&robots::ScaraParams::from_values(v)),
         11,
     );
-    assert!(w < 1e-14, "Scara: {w:e}");
-    let w = check(
+    assert!(w.0 < 1e-14 && w.1 < 1e-14, "Scara: {w:?}");
+    let w = coefficients_agree(
         &Stanford::PARAMETER_NAMES,
-        &Stanford::COEFFICIENT_EXPRESSIONS,
+        (
+            &Stanford::COEFFICIENT_EXPRESSIONS,
+            &Stanford::COEFFICIENT_LATEX,
+        ),
         |v| Stanford::coefficients(&robots::StanfordParams::from_values(v)),
         12,
     );
-    eprintln!("Stanford: printed coefficient definitions vs coefficients(), worst {w:e}");
-    assert!(w < 1e-14, "Stanford: {w:e}");
+    eprintln!("Stanford: printed coefficient definitions vs coefficients(), worst {w:?}");
+    assert!(w.0 < 1e-14 && w.1 < 1e-14, "Stanford: {w:?}");
 }
 
-/// A recursive-descent evaluator of the LaTeX the printer writes for the entries of
-/// M, C, c and g: `a_{k}`, `q_{i}`, `\dot q_{i}`, numbers, `\frac{n}{d}`, `\,`
-/// (product), `\left( … \right)`, `^{n}`, `\sin`/`\cos` (with `^{n}`) of `q_{i}` or of
-/// `(…)`, where a space inside the argument is a product (`\cos(2 q_{4})`).
+/// A recursive-descent evaluator of the LaTeX the printer writes, for the entries of
+/// M, C, c and g and for the coefficients' definitions: numbers, `\frac{n}{d}`, `\,`
+/// (product), `\left( … \right)`, `^{n}`, `\sin`/`\cos` (with `^{n}`) of a name or of
+/// `(…)` (a space inside is a product: `\cos(2 q_{4})`), and names, whose markup is
+/// stripped before `var` looks them up: `a_{2}` → `a2`, `\dot q_{1}` → `qd1`,
+/// `\mathrm{cx}_{2}` → `cx2`, `I_{zz,2}` → `Izz2`.
 struct Tex<'a> {
     s: &'a [u8],
     i: usize,
-    q: &'a [f64],
-    qd: &'a [f64],
-    a: &'a [f64],
+    var: &'a dyn Fn(&str) -> Option<f64>,
 }
 
 impl Tex<'_> {
-    fn run(text: &str, q: &[f64], qd: &[f64], a: &[f64]) -> f64 {
+    fn run(text: &str, var: &dyn Fn(&str) -> Option<f64>) -> f64 {
         let mut t = Tex {
             s: text.as_bytes(),
             i: 0,
-            q,
-            qd,
-            a,
+            var,
         };
         let v = t.sum().unwrap_or_else(|e| panic!("{e} in `{text}`"));
         t.ws();
@@ -459,7 +457,7 @@ impl Tex<'_> {
             false
         }
     }
-    fn braced_int(&mut self) -> Result<usize, String> {
+    fn braced_int(&mut self) -> Result<i32, String> {
         if !self.lit("{") {
             return Err(format!("expected {{ at {}", self.i));
         }
@@ -502,19 +500,9 @@ impl Tex<'_> {
     fn power(&mut self) -> Result<f64, String> {
         let v = self.atom()?;
         if self.lit("^") {
-            let n = self.braced_int()?;
-            return Ok(v.powi(n as i32));
+            return Ok(v.powi(self.braced_int()?));
         }
         Ok(v)
-    }
-    fn index(&mut self, v: &[f64]) -> Result<f64, String> {
-        if !self.lit("_") {
-            return Err(format!("expected _ at {}", self.i));
-        }
-        let k = self.braced_int()?;
-        v.get(k - 1)
-            .copied()
-            .ok_or(format!("index {k} out of range"))
     }
     fn atom(&mut self) -> Result<f64, String> {
         self.ws();
@@ -537,68 +525,49 @@ impl Tex<'_> {
             }
             return Ok(n / d);
         }
-        if self.lit("\\dot q") {
-            let qd = self.qd;
-            return self.index(qd);
-        }
         for (name, f) in [("\\sin", f64::sin as fn(f64) -> f64), ("\\cos", f64::cos)] {
             if self.lit(name) {
-                let p = if self.lit("^") {
-                    self.braced_int()? as i32
-                } else {
-                    1
-                };
+                let p = if self.lit("^") { self.braced_int()? } else { 1 };
                 let x = if self.lit("(") {
-                    // A sum of terms, each a product written with spaces.
-                    let mut x = 0.0;
-                    let mut sign = 1.0;
-                    loop {
-                        let mut t = sign;
-                        loop {
-                            self.ws();
-                            if self.s[self.i].is_ascii_digit() {
-                                t *= self.number()?;
-                            } else if self.lit("q") {
-                                let q = self.q;
-                                t *= self.index(q)?;
-                            } else {
-                                break;
-                            }
-                        }
-                        x += t;
-                        if self.lit("+") {
-                            sign = 1.0;
-                        } else if self.lit("-") {
-                            sign = -1.0;
-                        } else {
-                            break;
-                        }
-                    }
+                    let x = self.spaced_sum()?;
                     if !self.lit(")") {
                         return Err(format!("expected ) at {}", self.i));
                     }
                     x
-                } else if self.lit("q") {
-                    let q = self.q;
-                    self.index(q)?
                 } else {
-                    return Err(format!("expected an angle at {}", self.i));
+                    self.name()?
                 };
                 return Ok(f(x).powi(p));
             }
         }
-        if self.lit("a") {
-            let a = self.a;
-            return self.index(a);
-        }
-        if self.lit("q") {
-            let q = self.q;
-            return self.index(q);
-        }
         if self.i < self.s.len() && self.s[self.i].is_ascii_digit() {
             return self.number();
         }
-        Err(format!("unexpected LaTeX at {}", self.i))
+        self.name()
+    }
+    /// An angle's sum, its products written with spaces (`2 q_{4} - q_{5}`).
+    fn spaced_sum(&mut self) -> Result<f64, String> {
+        let mut x = 0.0;
+        let mut sign = 1.0;
+        loop {
+            let mut t = sign;
+            loop {
+                self.ws();
+                match self.s.get(self.i) {
+                    Some(c) if c.is_ascii_digit() => t *= self.number()?,
+                    Some(c) if c.is_ascii_alphabetic() || *c == b'\\' => t *= self.name()?,
+                    _ => break,
+                }
+            }
+            x += t;
+            if self.lit("+") {
+                sign = 1.0;
+            } else if self.lit("-") {
+                sign = -1.0;
+            } else {
+                return Ok(x);
+            }
+        }
     }
     fn number(&mut self) -> Result<f64, String> {
         let start = self.i;
@@ -610,209 +579,10 @@ impl Tex<'_> {
             .parse()
             .map_err(|e| format!("{e}"))
     }
-}
-
-/// Every LaTeX entry of M, C, c and g, evaluated, against the generated functions.
-#[allow(clippy::type_complexity)]
-fn latex_agree<const N: usize, const K: usize>(
-    tex: (&[&str], &[&str], &[&str], &[&str]),
-    mass: fn(&SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
-    cmat: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SMatrix<f64, N, N>,
-    cvec: fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
-    grav: fn(&SVector<f64, N>, &SVector<f64, K>) -> SVector<f64, N>,
-    seed: u64,
-) -> f64 {
-    let (mt, ct, cvt, gt) = tex;
-    let mut rng = Rng(seed);
-    let mut worst = 0.0f64;
-    for _ in 0..20 {
-        let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
-        let (qs, qds, as_) = (q.as_slice(), qd.as_slice(), a.as_slice());
-        let ev =
-            |ts: &[&str]| -> Vec<f64> { ts.iter().map(|t| Tex::run(t, qs, qds, as_)).collect() };
-        let row_major =
-            |m: SMatrix<f64, N, N>| -> Vec<f64> { (0..N * N).map(|x| m[(x / N, x % N)]).collect() };
-        worst = worst
-            .max(rel_err(&ev(mt), &row_major(mass(&q, &a)), 1e-300))
-            .max(rel_err(&ev(ct), &row_major(cmat(&q, &qd, &a)), 1e-300))
-            .max(rel_err(&ev(cvt), cvec(&q, &qd, &a).as_slice(), 1e-300))
-            .max(rel_err(&ev(gt), grav(&q, &a).as_slice(), 1e-300));
-    }
-    worst
-}
-
-#[test]
-fn printed_latex_agrees_with_generated_code() {
-    assert_eq!(
-        Tex::run(
-            "2\\,a_{2}\\,\\cos(q_{1}+q_{2})",
-            &[0.5, 0.25],
-            &[],
-            &[0.0, 3.0]
-        ),
-        6.0 * 0.75f64.cos()
-    );
-    assert_eq!(
-        Tex::run("\\frac{1}{2}\\,\\dot q_{1}^{2}", &[], &[3.0], &[]),
-        4.5
-    );
-    let w = latex_agree::<2, 5>(
-        (
-            &Planar2R::MASS_MATRIX_LATEX,
-            &Planar2R::CORIOLIS_MATRIX_LATEX,
-            &Planar2R::CORIOLIS_VECTOR_LATEX,
-            &Planar2R::GRAVITY_LATEX,
-        ),
-        Planar2R::mass_matrix,
-        Planar2R::coriolis_matrix,
-        Planar2R::coriolis_vector,
-        Planar2R::gravity,
-        21,
-    );
-    assert!(w < 1e-12, "Planar2R: {w:e}");
-    let w = latex_agree::<4, { Scara::K }>(
-        (
-            &Scara::MASS_MATRIX_LATEX,
-            &Scara::CORIOLIS_MATRIX_LATEX,
-            &Scara::CORIOLIS_VECTOR_LATEX,
-            &Scara::GRAVITY_LATEX,
-        ),
-        Scara::mass_matrix,
-        Scara::coriolis_matrix,
-        Scara::coriolis_vector,
-        Scara::gravity,
-        22,
-    );
-    assert!(w < 1e-12, "Scara: {w:e}");
-    let w = latex_agree::<6, { Stanford::K }>(
-        (
-            &Stanford::MASS_MATRIX_LATEX,
-            &Stanford::CORIOLIS_MATRIX_LATEX,
-            &Stanford::CORIOLIS_VECTOR_LATEX,
-            &Stanford::GRAVITY_LATEX,
-        ),
-        Stanford::mass_matrix,
-        Stanford::coriolis_matrix,
-        Stanford::coriolis_vector,
-        Stanford::gravity,
-        23,
-    );
-    eprintln!("Stanford: printed LaTeX vs generated, worst relative difference {w:e}");
-    assert!(w < 1e-12, "Stanford: {w:e}");
-}
-
-/// Reads a coefficient's LaTeX definition (`m_{2}\,\mathrm{cx}_{2}^{2} + I_{zz,2}`): the
-/// grammar of [`Tex`], with parameter names as atoms; a name's markup is stripped
-/// (`\mathrm{cx}_{2}` → `cx2`, `I_{zz,2}` → `Izz2`) and the result looked up.
-struct CoeffTex<'a> {
-    s: &'a [u8],
-    i: usize,
-    var: &'a dyn Fn(&str) -> Option<f64>,
-}
-
-impl CoeffTex<'_> {
-    fn run(text: &str, var: &dyn Fn(&str) -> Option<f64>) -> f64 {
-        let mut t = CoeffTex {
-            s: text.as_bytes(),
-            i: 0,
-            var,
-        };
-        let v = t.sum().unwrap_or_else(|e| panic!("{e} in `{text}`"));
-        t.ws();
-        assert_eq!(t.i, t.s.len(), "trailing LaTeX at {} in `{text}`", t.i);
-        v
-    }
-    fn ws(&mut self) {
-        while self.i < self.s.len() && self.s[self.i] == b' ' {
-            self.i += 1;
-        }
-    }
-    fn lit(&mut self, l: &str) -> bool {
+    /// A name with its markup stripped, looked up.
+    fn name(&mut self) -> Result<f64, String> {
         self.ws();
-        if self.s[self.i..].starts_with(l.as_bytes()) {
-            self.i += l.len();
-            true
-        } else {
-            false
-        }
-    }
-    fn sum(&mut self) -> Result<f64, String> {
-        let mut v = if self.lit("-") {
-            -self.product()?
-        } else {
-            self.product()?
-        };
-        loop {
-            if self.lit("+") {
-                v += self.product()?;
-            } else if self.lit("-") {
-                v -= self.product()?;
-            } else {
-                return Ok(v);
-            }
-        }
-    }
-    fn product(&mut self) -> Result<f64, String> {
-        let mut v = self.power()?;
-        while self.lit("\\,") {
-            v *= self.power()?;
-        }
-        Ok(v)
-    }
-    fn power(&mut self) -> Result<f64, String> {
-        let v = self.atom()?;
-        if self.lit("^{") {
-            let start = self.i;
-            while self.s[self.i].is_ascii_digit() {
-                self.i += 1;
-            }
-            let n: i32 = std::str::from_utf8(&self.s[start..self.i])
-                .unwrap()
-                .parse()
-                .map_err(|e| format!("{e}"))?;
-            if !self.lit("}") {
-                return Err(format!("expected }} at {}", self.i));
-            }
-            return Ok(v.powi(n));
-        }
-        Ok(v)
-    }
-    fn atom(&mut self) -> Result<f64, String> {
-        self.ws();
-        if self.lit("\\left(") {
-            let v = self.sum()?;
-            return if self.lit("\\right)") {
-                Ok(v)
-            } else {
-                Err(format!("expected \\right) at {}", self.i))
-            };
-        }
-        if self.lit("\\frac{") {
-            let n = self.sum()?;
-            if !self.lit("}{") {
-                return Err(format!("expected }}{{ at {}", self.i));
-            }
-            let d = self.sum()?;
-            if !self.lit("}") {
-                return Err(format!("expected }} at {}", self.i));
-            }
-            return Ok(n / d);
-        }
-        if self.i < self.s.len() && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.') {
-            let start = self.i;
-            while self.i < self.s.len()
-                && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.')
-            {
-                self.i += 1;
-            }
-            return std::str::from_utf8(&self.s[start..self.i])
-                .unwrap()
-                .parse()
-                .map_err(|e| format!("{e}"));
-        }
-        // A name: letters, `\mathrm{…}`, and one `_{…}` subscript.
+        let dot = self.lit("\\dot ");
         let mut name = String::new();
         if self.lit("\\mathrm{") {
             while self.s[self.i] != b'}' {
@@ -821,13 +591,16 @@ impl CoeffTex<'_> {
             }
             self.i += 1;
         } else {
-            while self.i < self.s.len() && (self.s[self.i].is_ascii_alphanumeric()) {
+            while self.i < self.s.len() && self.s[self.i].is_ascii_alphanumeric() {
                 name.push(self.s[self.i] as char);
                 self.i += 1;
             }
         }
         if name.is_empty() {
             return Err(format!("unexpected LaTeX at {}", self.i));
+        }
+        if dot {
+            name.push('d');
         }
         if self.s[self.i..].starts_with(b"_{") {
             self.i += 2;
@@ -839,50 +612,6 @@ impl CoeffTex<'_> {
             }
             self.i += 1;
         }
-        (self.var)(&name).ok_or(format!("unknown parameter `{name}` at {}", self.i))
+        (self.var)(&name).ok_or(format!("unknown name `{name}` at {}", self.i))
     }
-}
-
-/// Each coefficient's LaTeX definition (`COEFFICIENT_LATEX`), read back and evaluated
-/// at random parameters, equals `coefficients()`.
-#[test]
-fn printed_coefficient_latex_agrees_with_coefficients() {
-    fn check<const NP: usize, const K: usize>(
-        names: &[&str; NP],
-        texts: &[&str; K],
-        coefficients: impl Fn([f64; NP]) -> SVector<f64, K>,
-        seed: u64,
-    ) -> f64 {
-        let mut rng = Rng(seed);
-        let mut worst = 0.0f64;
-        for _ in 0..20 {
-            let values = random_params(names, &mut rng);
-            let var = |n: &str| names.iter().position(|x| *x == n).map(|i| values[i]);
-            let printed: Vec<f64> = texts.iter().map(|t| CoeffTex::run(t, &var)).collect();
-            let a = coefficients(values.clone().try_into().expect("length"));
-            worst = worst.max(rel_err(&printed, a.as_slice(), 1e-300));
-        }
-        worst
-    }
-    let w = check(
-        &Planar2R::PARAMETER_NAMES,
-        &Planar2R::COEFFICIENT_LATEX,
-        |v| Planar2R::coefficients(&robots::Planar2RParams::from_values(v)),
-        30,
-    );
-    assert!(w < 1e-14, "Planar2R: {w:e}");
-    let w = check(
-        &Scara::PARAMETER_NAMES,
-        &Scara::COEFFICIENT_LATEX,
-        |v| Scara::coefficients(&robots::ScaraParams::from_values(v)),
-        31,
-    );
-    assert!(w < 1e-14, "Scara: {w:e}");
-    let w = check(
-        &Stanford::PARAMETER_NAMES,
-        &Stanford::COEFFICIENT_LATEX,
-        |v| Stanford::coefficients(&robots::StanfordParams::from_values(v)),
-        32,
-    );
-    assert!(w < 1e-14, "Stanford: {w:e}");
 }

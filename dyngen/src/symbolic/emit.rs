@@ -1055,54 +1055,32 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             .collect();
         full_rows.push(("regressor", naive_counts(&y), reg, friction_counts));
     }
-    let full_table: Vec<TokenStream> = full_rows
+    // (function, expanded, emitted), each [mul, add, div, sin_cos].
+    let table: Vec<(&str, [usize; 4], [usize; 4])> = full_rows
         .iter()
         .map(|(name, (bm, ba), prog, (em, ea))| {
             let c = prog.counts();
             let sc = sincos_of(prog);
-            let (am, aa, ad) = (c.mul + em, c.add + ea, c.div);
-            quote!((#name, [#bm, #ba, 0usize, #sc], [#am, #aa, #ad, #sc]))
+            (
+                *name,
+                [*bm, *ba, 0, sc],
+                [c.mul + em, c.add + ea, c.div, sc],
+            )
         })
         .collect();
+    let full_table: Vec<TokenStream> = table
+        .iter()
+        .map(|(name, e, m)| quote!((#name, [#(#e),*], [#(#m),*])))
+        .collect();
     let n_full = full_table.len();
-    let op_rows: Vec<TokenStream> = [
-        (
-            "mass_matrix",
-            naive_counts(&d.mass),
-            pr.mass.counts(),
-            (0, 0),
-        ),
-        (
-            "coriolis_matrix",
-            naive_counts(&d.coriolis),
-            pr.coriolis.counts(),
-            (0, 0),
-        ),
-        (
-            "coriolis_vector",
-            naive_counts(&d.coriolis_vector),
-            pr.coriolis_vector.counts(),
-            (0, 0),
-        ),
-        (
-            "gravity",
-            naive_counts(&d.gravity),
-            pr.gravity.counts(),
-            (0, 0),
-        ),
-        (
-            "inverse_dynamics",
-            naive_counts(&d.tau),
-            pr.inverse_dynamics.counts(),
-            tau_extra,
-        ),
-    ]
-    .iter()
-    .map(|(name, (bm, ba), c, (em, ea))| {
-        let (am, aa) = (c.mul + em, c.add + ea);
-        quote!((#name, #bm, #ba, #am, #aa))
-    })
-    .collect();
+    // OPERATION_COUNTS: the multiplications and additions of the first five rows.
+    let op_rows: Vec<TokenStream> = table[..5]
+        .iter()
+        .map(|(name, e, m)| {
+            let (bm, ba, am, aa) = (e[0], e[1], m[0], m[1]);
+            quote!((#name, #bm, #ba, #am, #aa))
+        })
+        .collect();
     let doc_list = |label: &str, texts: &[String], cols: usize| -> String {
         let mut s = String::new();
         for (i, t) in texts.iter().enumerate() {

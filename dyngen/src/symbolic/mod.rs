@@ -430,12 +430,8 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         ne(true, false, true),
     );
     lap("Newton–Euler programs");
-    let size = |p: &optimize::Program| {
-        let c = p.counts();
-        c.add + c.mul
-    };
     let smaller = |expanded: optimize::Program, ne: Option<optimize::Program>| match ne {
-        Some(p) if size(&p) < size(&expanded) => p,
+        Some(p) if p.size() < expanded.size() => p,
         _ => expanded,
     };
     let (inverse_dynamics, inverse_dynamics_direct) = match ne_tau {

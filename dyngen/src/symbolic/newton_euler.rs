@@ -325,21 +325,23 @@ impl Ne<'_> {
     }
 
     fn gadd(&mut self, a: &G, b: &G) -> G {
-        let mut out = a.clone();
-        for (m, y) in b {
-            let x = out.get(m).copied().unwrap_or(ZERO);
-            let s = self.g.add(x, *y);
-            out.insert(m.clone(), s);
-        }
-        out.retain(|_, v| *v != ZERO);
-        out
+        self.gcombine(a, b, false)
     }
 
     fn gsub(&mut self, a: &G, b: &G) -> G {
+        self.gcombine(a, b, true)
+    }
+
+    /// a ± b, monomial by monomial.
+    fn gcombine(&mut self, a: &G, b: &G, minus: bool) -> G {
         let mut out = a.clone();
         for (m, y) in b {
             let x = out.get(m).copied().unwrap_or(ZERO);
-            let s = self.g.sub(x, *y);
+            let s = if minus {
+                self.g.sub(x, *y)
+            } else {
+                self.g.add(x, *y)
+            };
             out.insert(m.clone(), s);
         }
         out.retain(|_, v| *v != ZERO);
@@ -603,49 +605,45 @@ impl Backward<'_, '_> {
 /// τ_1 … τ_N; `None` when the method does not apply to this model (parameters inside
 /// trigonometric functions, where monomials are not independent) or numbers overflow.
 pub fn program(st: &Setup, coefficients: &[Poly], a_start: usize, terms: Terms) -> Option<Program> {
+    smallest(st, coefficients, a_start, |ne| {
+        let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
+        taus(ne, links, st.convention)
+    })
+}
+
+/// Pivot orders tried by [`smallest`].
+const PIVOT_ORDERS: u8 = 4;
+
+/// Builds the outputs under every variant (pivot order × canonical differences; each
+/// costs milliseconds, and the choice changes the program's size) and keeps the
+/// smallest program. `None` when the method does not apply (parameters inside sines
+/// and cosines) or every variant overflows.
+fn smallest(
+    st: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+    build: impl Fn(&mut Ne) -> Vec<Id>,
+) -> Option<Program> {
     let l = &st.layout;
     if !l.trig_pairs.is_empty() {
         return None;
     }
-    // The pivot choice changes the size of the program; a few orders are tried (each
-    // costs milliseconds) and the smallest program kept.
     (0..2 * PIVOT_ORDERS)
-        .filter_map(|order| program_with(st, coefficients, a_start, terms, order))
-        .min_by_key(|p| {
-            let c = p.counts();
-            c.add + c.mul
+        .filter_map(|variant| {
+            let pivots = choose_pivots(l, coefficients, variant % PIVOT_ORDERS)?;
+            let mut ne = Ne {
+                g: Graph::new(variant >= PIVOT_ORDERS),
+                l,
+                width: l.nvars() - l.tail,
+                pivots,
+                a_start,
+                lcache: HashMap::new(),
+                column: None,
+            };
+            let outs = build(&mut ne);
+            (!ne.g.overflow).then(|| lower_best(&ne.g, &outs))
         })
-}
-
-const PIVOT_ORDERS: u8 = 4;
-
-fn program_with(
-    st: &Setup,
-    coefficients: &[Poly],
-    a_start: usize,
-    terms: Terms,
-    order: u8,
-) -> Option<Program> {
-    // Variants: the pivot order, and whether differences are canonical.
-    let (order, canonical) = (order % PIVOT_ORDERS, order >= PIVOT_ORDERS);
-    let l = &st.layout;
-    let width = l.nvars() - l.tail;
-    let pivots = choose_pivots(l, coefficients, order)?;
-    let mut ne = Ne {
-        g: Graph::new(canonical),
-        l,
-        width,
-        pivots,
-        a_start,
-        lcache: HashMap::new(),
-        column: None,
-    };
-    let links = forward(&mut ne, &st.joints, &st.gravity, st.convention, terms);
-    let outs = taus(&mut ne, links, st.convention);
-    if ne.g.overflow {
-        return None;
-    }
-    Some(lower_best(&ne.g, &outs))
+        .min_by_key(Program::size)
 }
 
 /// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
@@ -705,118 +703,61 @@ pub fn matrix_program(
     a_start: usize,
     coriolis: bool,
 ) -> Option<Program> {
-    if !st.layout.trig_pairs.is_empty() {
-        return None;
-    }
-    (0..2 * PIVOT_ORDERS)
-        .filter_map(|order| matrix_with(st, coefficients, a_start, coriolis, order))
-        .min_by_key(|p| {
-            let c = p.counts();
-            c.add + c.mul
-        })
-}
-
-fn matrix_with(
-    st: &Setup,
-    coefficients: &[Poly],
-    a_start: usize,
-    coriolis: bool,
-    order: u8,
-) -> Option<Program> {
-    // Variants: the pivot order, and whether differences are canonical.
-    let (order, canonical) = (order % PIVOT_ORDERS, order >= PIVOT_ORDERS);
     let l = &st.layout;
-    let pivots = choose_pivots(l, coefficients, order)?;
-    let mut ne = Ne {
-        g: Graph::new(canonical),
-        l,
-        width: l.nvars() - l.tail,
-        pivots,
-        a_start,
-        lcache: HashMap::new(),
-        column: None,
-    };
     let terms = Terms {
         velocity: coriolis,
         acceleration: !coriolis,
         gravity: false,
     };
-    let links = forward(&mut ne, &st.joints, &st.gravity, st.convention, terms);
-    let outs = taus(&mut ne, links, st.convention);
-    let n = outs.len();
-    let half = ne.g.konst(Ratio::new(1, 2));
-    let mut m = vec![ZERO; n * n];
-    for j in 0..n {
-        let var = if coriolis { l.qd(j) } else { l.qdd(j) };
-        let mut memo = HashMap::new();
-        for i in 0..n {
-            if !coriolis && i > j {
-                continue;
-            }
-            let d = ne.g.derivative(outs[i], var, &mut memo);
-            if coriolis {
-                m[i * n + j] = ne.g.mul(half, d);
-            } else {
-                m[i * n + j] = d;
-                m[j * n + i] = d;
+    smallest(st, coefficients, a_start, |ne| {
+        let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
+        let outs = taus(ne, links, st.convention);
+        let n = outs.len();
+        let half = ne.g.konst(Ratio::new(1, 2));
+        let mut m = vec![ZERO; n * n];
+        for j in 0..n {
+            let var = if coriolis { l.qd(j) } else { l.qdd(j) };
+            let mut memo = HashMap::new();
+            for i in 0..n {
+                if !coriolis && i > j {
+                    continue;
+                }
+                let d = ne.g.derivative(outs[i], var, &mut memo);
+                if coriolis {
+                    m[i * n + j] = ne.g.mul(half, d);
+                } else {
+                    m[i * n + j] = d;
+                    m[j * n + i] = d;
+                }
             }
         }
-    }
-    if ne.g.overflow {
-        return None;
-    }
-    Some(lower_best(&ne.g, &m))
+        m
+    })
 }
 
 /// The regressor Y (τ = Y a without friction) as one program with N·`columns`
 /// outputs, row-major; column k is the Newton–Euler τ under L with a = e_k, all
 /// columns sharing the forward pass. `None` as for [`program`].
 pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> Option<Program> {
-    if !st.layout.trig_pairs.is_empty() {
-        return None;
-    }
-    (0..2 * PIVOT_ORDERS)
-        .filter_map(|order| regressor_with(st, coefficients, columns, order))
-        .min_by_key(|p| {
-            let c = p.counts();
-            c.add + c.mul
-        })
-}
-
-fn regressor_with(st: &Setup, coefficients: &[Poly], columns: usize, order: u8) -> Option<Program> {
-    // Variants: the pivot order, and whether differences are canonical.
-    let (order, canonical) = (order % PIVOT_ORDERS, order >= PIVOT_ORDERS);
-    let l = &st.layout;
-    let pivots = choose_pivots(l, coefficients, order)?;
-    let mut ne = Ne {
-        g: Graph::new(canonical),
-        l,
-        width: l.nvars() - l.tail,
-        pivots,
-        a_start: 0,
-        lcache: HashMap::new(),
-        column: None,
-    };
     let all = Terms {
         velocity: true,
         acceleration: true,
         gravity: true,
     };
-    let links = forward(&mut ne, &st.joints, &st.gravity, st.convention, all);
-    let n = links.len();
-    let mut outs = vec![ZERO; n * columns];
-    for k in 0..coefficients.len().min(columns) {
-        ne.column = Some(k);
-        ne.lcache.clear();
-        let t = taus(&mut ne, links.clone(), st.convention);
-        for (i, id) in t.into_iter().enumerate() {
-            outs[i * columns + k] = id;
+    smallest(st, coefficients, 0, |ne| {
+        let links = forward(ne, &st.joints, &st.gravity, st.convention, all);
+        let n = links.len();
+        let mut outs = vec![ZERO; n * columns];
+        for k in 0..coefficients.len().min(columns) {
+            ne.column = Some(k);
+            ne.lcache.clear();
+            let t = taus(ne, links.clone(), st.convention);
+            for (i, id) in t.into_iter().enumerate() {
+                outs[i * columns + k] = id;
+            }
         }
-    }
-    if ne.g.overflow {
-        return None;
-    }
-    Some(lower_best(&ne.g, &outs))
+        outs
+    })
 }
 
 fn forward(
@@ -1094,11 +1035,7 @@ fn lower_best(g: &Graph, outs: &[Id]) -> Program {
     let plain = lower(g, outs);
     let (fg, fouts) = factored(g, outs);
     let f = lower(&fg, &fouts);
-    let size = |p: &Program| {
-        let c = p.counts();
-        c.mul + c.add
-    };
-    if size(&f) < size(&plain) {
+    if f.size() < plain.size() {
         f
     } else {
         plain

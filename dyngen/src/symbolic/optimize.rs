@@ -70,6 +70,12 @@ pub struct Counts {
 }
 
 impl Program {
+    /// Multiplications plus additions: how programs are compared.
+    pub fn size(&self) -> usize {
+        let c = self.counts();
+        c.mul + c.add
+    }
+
     /// Counts additions and multiplications.
     pub fn counts(&self) -> Counts {
         let mut c = Counts::default();
