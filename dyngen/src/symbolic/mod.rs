@@ -448,9 +448,13 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             (optimize::program(&l2, &parts)?, false)
         }
     };
+    // M as ∂τ/∂q̈ or by composite rigid bodies, whichever is smaller.
     let mass_program = smaller(
-        optimize::program(&l2, &mass)?,
-        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
+        smaller(
+            optimize::program(&l2, &mass)?,
+            newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
+        ),
+        newton_euler::mass_program(&st, dyn_coefficients, l2.tail),
     );
     lap("M program");
     let coriolis_program = smaller(

@@ -29,6 +29,9 @@ use super::spec::Ratio;
 use crate::model::{Convention, JointKind};
 use std::collections::{BTreeMap, HashMap};
 
+mod composite;
+pub use composite::mass_program;
+
 /// Which terms of τ = M q̈ + C q̇ + g + (rotor) to build.
 #[derive(Clone, Copy, Debug)]
 pub struct Terms {
