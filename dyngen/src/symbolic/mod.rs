@@ -448,15 +448,17 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             (optimize::program(&l2, &parts)?, false)
         }
     };
-    // M as ∂τ/∂q̈ or by composite rigid bodies, whichever is smaller.
+    // M expanded, as ∂τ/∂q̈ or by composite rigid bodies, whichever is smallest.
     let mass_program = smaller(
-        smaller(
-            optimize::program(&l2, &mass)?,
-            newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
-        ),
-        newton_euler::mass_program(&st, dyn_coefficients, l2.tail),
+        optimize::program(&l2, &mass)?,
+        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
     );
     lap("M program");
+    let mass_program = smaller(
+        mass_program,
+        newton_euler::mass_program(&st, dyn_coefficients, l2.tail),
+    );
+    lap("M by composite rigid bodies");
     let coriolis_program = smaller(
         optimize::program(&l2, &coriolis)?,
         newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true),
