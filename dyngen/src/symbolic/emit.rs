@@ -924,29 +924,47 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     // The formulas for people: collected by a_k, angle sums folded (`readable`).
     use super::readable;
     lap("regressor and energies");
-    // Each entry's readable form once, rendered as text and as LaTeX; symmetric M
-    // entries are formatted once.
-    let both = |ps: &[PolyData], symmetric: bool| -> (Vec<String>, Vec<String>) {
-        let mut out: Vec<(String, String)> = Vec::with_capacity(ps.len());
-        for (i, p) in ps.iter().enumerate() {
-            let (r, c) = (i / n, i % n);
-            if symmetric && c < r {
-                let t = out[c * n + r].clone();
-                out.push(t);
-                continue;
-            }
-            let rd = readable::readable(d, p);
-            out.push((
-                readable::render(d, &rd, readable::Style::Text),
-                readable::render(d, &rd, readable::Style::Latex),
-            ));
+    // Each entry's readable form once, rendered as text and as LaTeX (symmetric M
+    // entries once). Plain data, no Symbolica: the entries are shared out among
+    // threads (the Panda's 49 C entries take seconds).
+    let lists: [(&[PolyData], bool); 4] = [
+        (&d.mass, true),
+        (&d.coriolis_vector, false),
+        (&d.gravity, false),
+        (&d.coriolis, false),
+    ];
+    let jobs: Vec<(usize, usize)> = lists
+        .iter()
+        .enumerate()
+        .flat_map(|(l, (ps, symmetric))| {
+            (0..ps.len())
+                .filter(move |i| !(*symmetric && i % n < i / n))
+                .map(move |i| (l, i))
+        })
+        .collect();
+    let rendered = render_all(&jobs, |(l, i)| {
+        let rd = readable::readable(d, &lists[l].0[i]);
+        (
+            readable::render(d, &rd, readable::Style::Text),
+            readable::render(d, &rd, readable::Style::Latex),
+        )
+    });
+    let mut formulas: [Vec<(String, String)>; 4] =
+        std::array::from_fn(|l| vec![(String::new(), String::new()); lists[l].0.len()]);
+    for ((l, i), f) in jobs.iter().zip(rendered) {
+        formulas[*l][*i] = f;
+    }
+    for i in 0..n * n {
+        let (r, c) = (i / n, i % n);
+        if c < r && formulas[0].len() == n * n {
+            formulas[0][i] = formulas[0][c * n + r].clone();
         }
-        out.into_iter().unzip()
-    };
-    let (m_text, m_latex) = both(&d.mass, true);
-    let (c_text, c_latex) = both(&d.coriolis_vector, false);
-    let (g_text, g_latex) = both(&d.gravity, false);
-    let (cm_text, cm_latex) = both(&d.coriolis, false);
+    }
+    let [m_f, c_f, g_f, cm_f] = formulas;
+    let (m_text, m_latex): (Vec<String>, Vec<String>) = m_f.into_iter().unzip();
+    let (c_text, c_latex): (Vec<String>, Vec<String>) = c_f.into_iter().unzip();
+    let (g_text, g_latex): (Vec<String>, Vec<String>) = g_f.into_iter().unzip();
+    let (cm_text, cm_latex): (Vec<String>, Vec<String>) = cm_f.into_iter().unzip();
     let k_dyn = d.k_dynamics;
     lap("formulas (text and LaTeX)");
     let coeff_latex: Vec<String> = d
@@ -1431,4 +1449,33 @@ fn finish(d: &Derivation, b: Body, inputs: &[&str], result: TokenStream) -> Toke
     let lets = &b.lets;
     let decl = declare_temps(b.next, quote!(T));
     quote!(#pro #decl #(#lets)* #result)
+}
+
+/// `f` over `jobs` on up to four threads (each takes the next job), results in order.
+fn render_all<J: Copy + Sync, R: Send>(jobs: &[J], f: impl Fn(J) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |p| p.get())
+        .clamp(1, 4)
+        .min(jobs.len().max(1));
+    let next = AtomicUsize::new(0);
+    let out: Mutex<Vec<Option<R>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
+    let work = || loop {
+        let k = next.fetch_add(1, Ordering::Relaxed);
+        let Some(job) = jobs.get(k) else { break };
+        let r = f(*job);
+        out.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(r);
+    };
+    std::thread::scope(|s| {
+        for _ in 1..threads {
+            s.spawn(work);
+        }
+        work();
+    });
+    out.into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .into_iter()
+        .map(|r| r.expect("every job ran"))
+        .collect()
 }

@@ -15,6 +15,13 @@ pub struct Ratio {
 fn gcd(mut a: i128, mut b: i128) -> i128 {
     a = a.abs();
     b = b.abs();
+    // Most coefficients are small: 64-bit division is several times faster.
+    if let (Ok(mut x), Ok(mut y)) = (u64::try_from(a), u64::try_from(b)) {
+        while y != 0 {
+            (x, y) = (y, x % y);
+        }
+        return x as i128;
+    }
     while b != 0 {
         let t = a % b;
         a = b;
@@ -34,6 +41,9 @@ impl Ratio {
     pub fn new(num: i128, den: i128) -> Option<Ratio> {
         if den == 0 || num == i128::MIN || den == i128::MIN {
             return None;
+        }
+        if den == 1 {
+            return Some(Ratio { num, den });
         }
         let g = gcd(num, den).max(1);
         let (mut n, mut d) = (num / g, den / g);
@@ -113,6 +123,9 @@ impl Ratio {
 
     /// Sum, `None` on overflow.
     pub fn checked_add(self, o: Ratio) -> Option<Ratio> {
+        if self.den == 1 && o.den == 1 {
+            return Ratio::new(self.num.checked_add(o.num)?, 1);
+        }
         let n = self
             .num
             .checked_mul(o.den)?
