@@ -352,14 +352,22 @@ fn the_gyration_showcase() {
     assert!(m11.contains("m1*ky1^2"), "{m11}");
 }
 
-/// `*`, `+` and `-` operators in a token stream (a `-` directly before a path is the
-/// sign of a constant, `(-convert(2.5))`, which the compiler folds: not counted).
+/// `*`, `+` and `-` operators and fused `mul_add`-style calls in a token stream (a `-`
+/// directly before a path is the sign of a constant, `(-convert(2.5))`, which the
+/// compiler folds: not counted).
 fn count_ops(ts: proc_macro2::TokenStream, mul: &mut usize, add: &mut usize) {
     use proc_macro2::{Spacing, TokenTree};
     let trees: Vec<TokenTree> = ts.into_iter().collect();
     for (i, t) in trees.iter().enumerate() {
         match t {
             TokenTree::Group(g) => count_ops(g.stream(), mul, add),
+            // p·q ± c, fused (dyngen::fma): one multiplication and one addition.
+            TokenTree::Ident(id)
+                if ["mul_add", "mul_sub", "neg_mul_add"].contains(&&*id.to_string()) =>
+            {
+                *mul += 1;
+                *add += 1;
+            }
             TokenTree::Punct(p) if p.spacing() == Spacing::Alone || p.as_char() == '-' => {
                 let next_is_path =
                     matches!(trees.get(i + 1), Some(TokenTree::Punct(n)) if n.as_char() == ':');

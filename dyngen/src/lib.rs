@@ -27,6 +27,7 @@ pub extern crate alloc;
 #[cfg(feature = "parser")]
 pub mod cache;
 pub mod dynamics;
+pub mod fma;
 pub mod linalg;
 pub mod model;
 #[cfg(any(feature = "std", feature = "alloc"))]

@@ -6,8 +6,9 @@ Usage: compare.py DYNGEN.csv PINOCCHIO.csv
 DYNGEN.csv is written by `cargo bench -p robots --bench dynamics -- --csv ...`,
 PINOCCHIO.csv by `stanford_pinocchio ... --csv ...`; both have the columns
 robot,function,implementation,median_ns,min_ns (Pinocchio's adds `what`).
-Ratios are dyngen's generated code over Pinocchio (median ns/call): below 1 means
-dyngen is faster.
+Ratios are dyngen's generated code over Pinocchio: below 1 means dyngen is faster.
+Two tables: medians over batches, and minima over batches (the best batch of each,
+which a busy, shared machine disturbs least).
 """
 
 import csv
@@ -33,25 +34,21 @@ def best(rows, function, implementation):
     return min(cands, key=lambda r: float(r["median_ns"])) if cands else None
 
 
-def ns(row):
-    return f"{float(row['median_ns']):.1f}" if row else "n/a"
+def ns(row, key):
+    return f"{float(row[key]):.1f}" if row else "n/a"
 
 
-def ratio(a, b):
+def ratio(a, b, key):
     if not a or not b:
         return "n/a"
-    return f"{float(a['median_ns']) / float(b['median_ns']):.3f}"
+    return f"{float(a[key]) / float(b[key]):.3f}"
 
 
-def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    dyn, pin = load(sys.argv[1]), load(sys.argv[2])
+def table(dyn, pin, key, notes):
     print("| quantity | Pinocchio | dyngen generated | dyngen::numeric | Pinocchio numeric"
           " | Pinocchio codegen (evalFunction) | Pinocchio codegen (raw C) | dyngen / Pin. numeric"
           " | dyngen / Pin. codegen | dyngen / Pin. codegen raw |")
     print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
-    notes = []
     for function, pin_function, label, pin_name in FUNCTIONS:
         g = best(dyn, function, "dyngen_generated")
         n = best(dyn, function, "dyngen_numeric")
@@ -62,12 +59,27 @@ def main():
             name = pn["what"]
         else:
             name = pin_name
-        print(f"| `{function}` ({label}) | {name} | {ns(g)} | {ns(n)} | {ns(pn)} | {ns(pc)} | {ns(pr)}"
-              f" | {ratio(g, pn)} | {ratio(g, pc)} | {ratio(g, pr)} |")
-        if pc is None:
+        print(f"| `{function}` ({label}) | {name} | {ns(g, key)} | {ns(n, key)} | {ns(pn, key)}"
+              f" | {ns(pc, key)} | {ns(pr, key)} | {ratio(g, pn, key)} | {ratio(g, pc, key)}"
+              f" | {ratio(g, pr, key)} |")
+        if pc is None and key == "median_ns":
             notes.append(f"no Pinocchio codegen timing for {function}")
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    dyn, pin = load(sys.argv[1]), load(sys.argv[2])
+    notes = []
+    print("Median ns/call over batches:")
     print()
-    print("All numbers are median ns/call; ratios below 1 mean dyngen's generated code is faster.")
+    table(dyn, pin, "median_ns", notes)
+    print()
+    print("Minimum ns/call over batches (the best batch of each):")
+    print()
+    table(dyn, pin, "min_ns", notes)
+    print()
+    print("Ratios below 1 mean dyngen's generated code is faster.")
     print("`nonlinear_effects` on dyngen's side is C q̇ + g in one generated program.")
     print("Pinocchio's crba fills the upper triangle only; dyngen's mass_matrix fills all 36 entries.")
     for note in notes:

@@ -28,6 +28,22 @@ fn state(rng: &mut Rng) -> (V, V, V) {
     (q, qd, qdd)
 }
 
+/// The value part of a dual-number result against the f64 result: the same operations,
+/// so bit for bit; except where the build has FMA, where the f64 code fuses products
+/// into sums (`dyngen::fma`) and the dual numbers do not: then to rounding.
+fn assert_value_part<const R: usize, const C: usize>(
+    dual: SMatrix<f64, R, C>,
+    plain: SMatrix<f64, R, C>,
+    what: &str,
+) {
+    if cfg!(all(target_arch = "x86_64", target_feature = "fma")) {
+        let e = max_abs(&(dual - plain)) / max_abs(&plain).max(1e-300);
+        assert!(e < 1e-14, "{what}: {e:e}");
+    } else {
+        assert_eq!(dual, plain, "{what}");
+    }
+}
+
 fn constants<const D: usize, const M: usize>(v: &SVector<f64, M>) -> SVector<Dual<D>, M> {
     v.map(Dual::constant)
 }
@@ -52,7 +68,7 @@ fn central<const R: usize, const C: usize>(
 }
 
 /// q(t) with q̇ as the dual part: M(q(t)) carries Ṁ = Σ_i ∂M/∂q_i q̇_i. Its value part is
-/// the f64 result bit for bit (same operations), Ṁ agrees with a central difference,
+/// the f64 result (bit for bit without FMA), Ṁ agrees with a central difference,
 /// and Ṁ − 2C is skew-symmetric to rounding.
 #[test]
 fn mass_matrix_rate_from_dual_numbers_makes_mdot_minus_2c_skew() {
@@ -65,7 +81,7 @@ fn mass_matrix_rate_from_dual_numbers_makes_mdot_minus_2c_skew() {
         let qdual = SVector::<Dual<1>, N>::from_fn(|i, _| Dual::new(q[i], [qd[i]]));
         let md = Stanford::mass_matrix(&qdual, &ad);
         let m = Stanford::mass_matrix(&q, &a);
-        assert_eq!(md.map(|x| x.re), m, "value part of M in dual numbers");
+        assert_value_part(md.map(|x| x.re), m, "value part of M in dual numbers");
         let mdot = md.map(|x| x.eps[0]);
         let fd = central(|x| Stanford::mass_matrix(x, &a), &q, &qd, 1e-5);
         let scale = max_abs(&mdot).max(1.0);
@@ -99,7 +115,7 @@ fn gravity_jacobian_from_dual_numbers() {
         let qv = variables(&q);
         let gd = Stanford::gravity(&qv, &ad);
         let g = Stanford::gravity(&q, &a);
-        assert_eq!(gd.map(|x| x.re), g, "value part of g in dual numbers");
+        assert_value_part(gd.map(|x| x.re), g, "value part of g in dual numbers");
         let jac = SMatrix::<f64, N, N>::from_fn(|i, j| gd[i].eps[j]);
         let scale = max_abs(&jac).max(1.0);
         let e_sym = max_abs(&(jac - jac.transpose())) / scale;

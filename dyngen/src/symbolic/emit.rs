@@ -1370,10 +1370,69 @@ fn program_body(
             }
         }
     };
+    let fuse = fused_products(prog);
     let mut stmts = Vec::with_capacity(prog.instrs.len());
-    for ins in &prog.instrs {
+    for (at, ins) in prog.instrs.iter().enumerate() {
+        if fuse.into[at].is_some() {
+            continue;
+        }
         let out = slot(&ins.out);
+        // The products fused into this instruction, by operand position.
+        let factors = |k: usize| -> Option<(Slot, Slot)> {
+            let i = fuse.from[at].iter().find(|(pos, _)| *pos == k)?.1;
+            match &prog.instrs[i].op {
+                Op::Mul(v) => Some((v[0].clone(), v[1].clone())),
+                _ => None,
+            }
+        };
         let rhs = match &ins.op {
+            Op::Add(v) if !fuse.from[at].is_empty() => {
+                let mut plain = Vec::new();
+                let mut products = Vec::new();
+                for (k, part) in v.iter().enumerate() {
+                    match factors(k) {
+                        Some(pq) => products.push(pq),
+                        None => plain.push(slot(part)),
+                    }
+                }
+                let mut expr = match plain.split_first() {
+                    Some((first, rest)) => {
+                        let mut e = first.clone();
+                        for part in rest {
+                            e = quote!(#e + #part);
+                        }
+                        e
+                    }
+                    None => {
+                        let (p, q) = products.remove(0);
+                        let (p, q) = (slot(&p), slot(&q));
+                        quote!(#p * #q)
+                    }
+                };
+                for (p, q) in products {
+                    let (p, q) = (slot(&p), slot(&q));
+                    expr = quote!(::dyngen::fma::mul_add(#p, #q, #expr));
+                }
+                expr
+            }
+            Op::Sub(a, b) if !fuse.from[at].is_empty() => match (factors(0), factors(1)) {
+                (Some((p, q)), other) => {
+                    let (p, q) = (slot(&p), slot(&q));
+                    let c = match other {
+                        Some((x, y)) => {
+                            let (x, y) = (slot(&x), slot(&y));
+                            quote!(#x * #y)
+                        }
+                        None => slot(b),
+                    };
+                    quote!(::dyngen::fma::mul_sub(#p, #q, #c))
+                }
+                (None, Some((p, q))) => {
+                    let (p, q, c) = (slot(&p), slot(&q), slot(a));
+                    quote!(::dyngen::fma::neg_mul_add(#p, #q, #c))
+                }
+                (None, None) => unreachable!("a fused instruction has a fused operand"),
+            },
             Op::Add(v) | Op::Mul(v) => {
                 let plus = matches!(ins.op, Op::Add(_));
                 let mut expr = TokenStream::new();
@@ -1427,6 +1486,75 @@ fn program_body(
     let pro = prologue(d, &used, inputs);
     let w = declare_temps(temps, quote!(T));
     quote!(#pro #w let mut o = [T::zero(); #outs]; #(#stmts)* #result)
+}
+
+/// Which products are fused into the sum that uses them ([`crate::fma`]).
+struct Fusion {
+    /// For a product instruction: the instruction it is fused into.
+    into: Vec<Option<usize>>,
+    /// For a sum or difference: (operand position, product instruction) fused into it.
+    from: Vec<Vec<(usize, usize)>>,
+}
+
+/// A two-factor product into a temporary is fused into the sum or difference that
+/// reads it when that is its only use and neither factor is overwritten in between
+/// (the programs reuse temporaries).
+fn fused_products(prog: &Program) -> Fusion {
+    let n = prog.instrs.len();
+    let mut fusion = Fusion {
+        into: vec![None; n],
+        from: vec![Vec::new(); n],
+    };
+    // Last definition of each temporary; uses of each definition.
+    let mut def: HashMap<usize, usize> = HashMap::new();
+    let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+    let mut writes: HashMap<usize, Vec<usize>> = HashMap::new();
+    let operands = |op: &Op| -> Vec<Slot> {
+        match op {
+            Op::Add(v) | Op::Mul(v) => v.clone(),
+            Op::Sub(a, b) => vec![a.clone(), b.clone()],
+            Op::Pow(a, _) | Op::Neg(a) | Op::Assign(a) => vec![a.clone()],
+        }
+    };
+    for (j, ins) in prog.instrs.iter().enumerate() {
+        for (k, s) in operands(&ins.op).iter().enumerate() {
+            if let Slot::Temp(t) = s {
+                if let Some(&i) = def.get(t) {
+                    uses[i].push((j, k));
+                }
+            }
+        }
+        if let Slot::Temp(t) = ins.out {
+            def.insert(t, j);
+            writes.entry(t).or_default().push(j);
+        }
+    }
+    let written_between = |s: &Slot, i: usize, j: usize| match s {
+        Slot::Temp(t) => writes
+            .get(t)
+            .is_some_and(|w| w.iter().any(|&x| x > i && x < j)),
+        Slot::Out(_) => true,
+        Slot::Var(_) | Slot::Const(_) => false,
+    };
+    for (i, ins) in prog.instrs.iter().enumerate() {
+        let (Op::Mul(v), Slot::Temp(_)) = (&ins.op, &ins.out) else {
+            continue;
+        };
+        let [(j, k)] = uses[i][..] else { continue };
+        if v.len() != 2 || v.iter().any(|s| written_between(s, i, j)) {
+            continue;
+        }
+        let ok = match &prog.instrs[j].op {
+            Op::Add(w) => w.len() >= 2,
+            Op::Sub(..) => true,
+            _ => false,
+        };
+        if ok {
+            fusion.into[i] = Some(j);
+            fusion.from[j].push((k, i));
+        }
+    }
+    fusion
 }
 
 /// Declares the intermediates `w0 … w{n−1}` as scalar locals, initialised later
