@@ -712,8 +712,45 @@ impl Planar2R {
         ::dyngen::NotPositiveDefinite,
     > {
         let zero = ::dyngen::nalgebra::SVector::<T, 2usize>::zeros();
-        let bias = Planar2R::inverse_dynamics(q, qd, &zero, a);
-        ::dyngen::linalg::solve_ldlt(&Planar2R::mass_matrix(q, a), &(tau - bias))
+        let rhs = tau - Planar2R::inverse_dynamics(q, qd, &zero, a);
+        let m = Planar2R::mass_matrix(q, a);
+        {
+            let ldlt_d0 = m[(0, 0)];
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(ldlt_d0 > T::zero()) {
+                return Err(::dyngen::NotPositiveDefinite {
+                    index: 0,
+                    pivot: ::dyngen::nalgebra::try_convert::<T, f64>(ldlt_d0)
+                        .unwrap_or(f64::NAN),
+                });
+            }
+            let ldlt_inv0 = T::one() / ldlt_d0;
+            let ldlt_l1_0 = (m[(0, 1)]) * ldlt_inv0;
+            let ldlt_w1_0 = ldlt_l1_0 * ldlt_d0;
+            let ldlt_d1 = ::dyngen::fma::neg_mul_add(ldlt_l1_0, ldlt_w1_0, m[(1, 1)]);
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(ldlt_d1 > T::zero()) {
+                return Err(::dyngen::NotPositiveDefinite {
+                    index: 1,
+                    pivot: ::dyngen::nalgebra::try_convert::<T, f64>(ldlt_d1)
+                        .unwrap_or(f64::NAN),
+                });
+            }
+            let ldlt_inv1 = T::one() / ldlt_d1;
+            let ldlt_y0 = rhs[0];
+            let ldlt_y1 = ::dyngen::fma::neg_mul_add(ldlt_l1_0, ldlt_y0, rhs[1]);
+            let ldlt_x1 = ldlt_y1 * ldlt_inv1;
+            let ldlt_x0 = ::dyngen::fma::neg_mul_add(
+                ldlt_l1_0,
+                ldlt_x1,
+                ldlt_y0 * ldlt_inv0,
+            );
+            Ok(
+                ::dyngen::nalgebra::SVector::from_array_storage(
+                    ::dyngen::nalgebra::ArrayStorage([[ldlt_x0, ldlt_x1]]),
+                ),
+            )
+        }
     }
 }
 impl ::dyngen::Dynamics<2usize, 5usize> for Planar2R {
@@ -756,6 +793,17 @@ impl ::dyngen::Dynamics<2usize, 5usize> for Planar2R {
         a: &::dyngen::nalgebra::SVector<f64, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
         Planar2R::nonlinear_effects(q, qd, a)
+    }
+    fn forward_dynamics(
+        q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+        tau: &::dyngen::nalgebra::SVector<f64, 2usize>,
+        a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+    ) -> ::core::result::Result<
+        ::dyngen::nalgebra::SVector<f64, 2usize>,
+        ::dyngen::NotPositiveDefinite,
+    > {
+        Planar2R::forward_dynamics(q, qd, tau, a)
     }
     fn inverse_dynamics(
         q: &::dyngen::nalgebra::SVector<f64, 2usize>,

@@ -299,6 +299,92 @@ fn matrix(n: usize, entries: &[TokenStream]) -> TokenStream {
     quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
 }
 
+/// M x = b solved by an unrolled LDLᵀ (the algorithm of [`crate::linalg::solve_ldlt`],
+/// straight-line for this N): with w_k = L_jk d_k, d_j = M_jj − Σ_{k<j} L_jk w_k,
+/// L_ij = (M_ij − Σ_{k<j} L_ik w_k)/d_j; then L y = b, z = D⁻¹ y, Lᵀ x = z. `m` is
+/// row-major (the upper triangle is read); evaluates to `Result<SVector, _>`, an error
+/// at the first pivot that is not positive (or not a number).
+fn ldlt_solve(n: usize, m: &[TokenStream], b: &[TokenStream]) -> TokenStream {
+    let id = |name: &str, i: usize, j: usize| format_ident!("{}{}_{}", name, i, j);
+    let one = |name: &str, i: usize| format_ident!("{}{}", name, i);
+    let mut out = TokenStream::new();
+    // acc − Σ x_k y_k, fused where the target has FMA.
+    let minus = |acc: TokenStream, terms: Vec<(TokenStream, TokenStream)>| {
+        terms.into_iter().fold(
+            acc,
+            |acc, (x, y)| quote!(::dyngen::fma::neg_mul_add(#x, #y, #acc)),
+        )
+    };
+    for j in 0..n {
+        for k in 0..j {
+            let (w, l, dk) = (id("ldlt_w", j, k), id("ldlt_l", j, k), one("ldlt_d", k));
+            out.extend(quote!(let #w = #l * #dk;));
+        }
+        let mjj = &m[j * n + j];
+        let terms = (0..j)
+            .map(|k| {
+                let (l, w) = (id("ldlt_l", j, k), id("ldlt_w", j, k));
+                (quote!(#l), quote!(#w))
+            })
+            .collect();
+        let dj_expr = minus(quote!(#mjj), terms);
+        let (dj, inv) = (one("ldlt_d", j), one("ldlt_inv", j));
+        let index = Literal::usize_unsuffixed(j);
+        out.extend(quote! {
+            let #dj = #dj_expr;
+            // `!(d > 0)` also catches NaN.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(#dj > T::zero()) {
+                return Err(::dyngen::NotPositiveDefinite {
+                    index: #index,
+                    pivot: ::dyngen::nalgebra::try_convert::<T, f64>(#dj).unwrap_or(f64::NAN),
+                });
+            }
+            let #inv = T::one() / #dj;
+        });
+        for i in j + 1..n {
+            // M is symmetric: M_ij from the upper triangle, m[j][i].
+            let mji = &m[j * n + i];
+            let terms = (0..j)
+                .map(|k| {
+                    let (l, w) = (id("ldlt_l", i, k), id("ldlt_w", j, k));
+                    (quote!(#l), quote!(#w))
+                })
+                .collect();
+            let e = minus(quote!(#mji), terms);
+            let l = id("ldlt_l", i, j);
+            out.extend(quote!(let #l = (#e) * #inv;));
+        }
+    }
+    for (i, bi) in b.iter().enumerate() {
+        let terms = (0..i)
+            .map(|k| {
+                let (l, y) = (id("ldlt_l", i, k), one("ldlt_y", k));
+                (quote!(#l), quote!(#y))
+            })
+            .collect();
+        let e = minus(quote!(#bi), terms);
+        let y = one("ldlt_y", i);
+        out.extend(quote!(let #y = #e;));
+    }
+    let mut xs = vec![TokenStream::new(); n];
+    for i in (0..n).rev() {
+        let (y, inv) = (one("ldlt_y", i), one("ldlt_inv", i));
+        let terms = (i + 1..n)
+            .map(|k| {
+                let (l, x) = (id("ldlt_l", k, i), one("ldlt_x", k));
+                (quote!(#l), quote!(#x))
+            })
+            .collect();
+        let e = minus(quote!(#y * #inv), terms);
+        let x = one("ldlt_x", i);
+        out.extend(quote!(let #x = #e;));
+        xs[i] = quote!(#x);
+    }
+    let v = vector(&xs);
+    quote!({ #out Ok(#v) })
+}
+
 fn vector(entries: &[TokenStream]) -> TokenStream {
     quote!(::dyngen::nalgebra::SVector::from_array_storage(::dyngen::nalgebra::ArrayStorage([[#(#entries),*]])))
 }
@@ -825,6 +911,48 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         &["q", "qd", "a"],
         |o, _| vector(o),
     );
+    // Forward dynamics: M and C q̇ + g from one program where that is smaller, else
+    // from the two functions.
+    let forward_body = match &d.programs.forward {
+        Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
+            let h = vector(&o[n * n..]);
+            let rhs: Vec<TokenStream> = (0..n)
+                .map(|i| {
+                    let i = Literal::usize_unsuffixed(i);
+                    quote!(rhs[#i])
+                })
+                .collect();
+            let solve = ldlt_solve(n, &o[..n * n], &rhs);
+            quote! {
+                let rhs = tau - (#h + #model::friction(qd, a));
+                #solve
+            }
+        }),
+        None => {
+            let m: Vec<TokenStream> = (0..n * n)
+                .map(|k| {
+                    let (i, j) = (
+                        Literal::usize_unsuffixed(k / n),
+                        Literal::usize_unsuffixed(k % n),
+                    );
+                    quote!(m[(#i, #j)])
+                })
+                .collect();
+            let rhs: Vec<TokenStream> = (0..n)
+                .map(|i| {
+                    let i = Literal::usize_unsuffixed(i);
+                    quote!(rhs[#i])
+                })
+                .collect();
+            let solve = ldlt_solve(n, &m, &rhs);
+            quote! {
+                let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
+                let rhs = tau - #model::inverse_dynamics(q, qd, &zero, a);
+                let m = #model::mass_matrix(q, a);
+                #solve
+            }
+        }
+    };
     lap("function bodies");
     let regressor_body = match &d.programs.regressor {
         Some(prog) if !monomial => program_body(d, prog, &["q", "qd", "qdd"], |o, used| {
@@ -1303,9 +1431,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             /// LDLᵀ solve; an error when M is not positive definite for these numbers.
             #[inline]
             pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, tau: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite> {
-                let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
-                let bias = #model::inverse_dynamics(q, qd, &zero, a);
-                ::dyngen::linalg::solve_ldlt(&#model::mass_matrix(q, a), &(tau - bias))
+                #forward_body
             }
         }
 
@@ -1320,6 +1446,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             fn coriolis_vector(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::coriolis_vector(q, qd, a) }
             fn gravity(q: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::gravity(q, a) }
             fn nonlinear_effects(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::nonlinear_effects(q, qd, a) }
+            fn forward_dynamics(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, tau: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::core::result::Result<::dyngen::nalgebra::SVector<f64, #n>, ::dyngen::NotPositiveDefinite> { #model::forward_dynamics(q, qd, tau, a) }
             fn inverse_dynamics(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, qdd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::inverse_dynamics(q, qd, qdd, a) }
             ::dyngen::__with_alloc! { fn model(p: &#params) -> ::dyngen::Model { #model::model(p) } }
             fn friction(qd: &::dyngen::nalgebra::SVector<f64, #n>, a: &::dyngen::nalgebra::SVector<f64, #k>) -> ::dyngen::nalgebra::SVector<f64, #n> { #model::friction(qd, a) }

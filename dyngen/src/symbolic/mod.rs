@@ -125,6 +125,10 @@ pub struct Programs {
     /// The regressor Y without friction (N·K outputs, row-major), in the
     /// Newton–Euler form; `None` where that form does not apply.
     pub regressor: Option<optimize::Program>,
+    /// M (N² outputs, row-major) then C q̇ + g (N outputs) in one program, for forward
+    /// dynamics; `None` where the Newton–Euler form does not apply or where it is no
+    /// smaller than `mass` and `nonlinear_effects` apart.
+    pub forward: Option<optimize::Program>,
 }
 
 impl Derivation {
@@ -464,6 +468,8 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true),
     );
     lap("C program");
+    let forward = newton_euler::forward_program(&st, dyn_coefficients, l2.tail);
+    lap("M and C q̇ + g program");
     let programs = Programs {
         mass: mass_program,
         coriolis: coriolis_program,
@@ -484,6 +490,13 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         inverse_dynamics,
         inverse_dynamics_direct,
         regressor: newton_euler::regressor_program(&st, dyn_coefficients, kk),
+        forward: None,
+    };
+    // The joint program only where it saves operations over the two apart.
+    let programs = Programs {
+        forward: forward
+            .filter(|f| f.size() < programs.mass.size() + programs.nonlinear_effects.size()),
+        ..programs
     };
     lap("c, g programs");
     Ok(Derivation {

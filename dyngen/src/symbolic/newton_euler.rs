@@ -30,7 +30,7 @@ use crate::model::{Convention, JointKind};
 use std::collections::{BTreeMap, HashMap};
 
 mod composite;
-pub use composite::mass_program;
+pub use composite::{forward_program, mass_program};
 
 /// Which terms of τ = M q̈ + C q̇ + g + (rotor) to build.
 #[derive(Clone, Copy, Debug)]

@@ -339,64 +339,84 @@ impl Column<'_, '_, '_> {
 /// M(q) (N² outputs, row-major) by composite rigid bodies; `None` as for
 /// [`program`](super::program).
 pub fn mass_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
+    smallest(st, coefficients, a_start, |ne| mass_outputs(ne, st))
+}
+
+/// M(q) (N² outputs, row-major) then C q̇ + g (N outputs) in one program, for forward
+/// dynamics: the sines, cosines and rotations are shared. `None` as for
+/// [`program`](super::program).
+pub fn forward_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
+    let bias = Terms {
+        velocity: true,
+        acceleration: false,
+        gravity: true,
+    };
+    smallest(st, coefficients, a_start, |ne| {
+        let mut outs = mass_outputs(ne, st);
+        let links = forward(ne, &st.joints, &st.gravity, st.convention, bias);
+        outs.extend(taus(ne, links, st.convention));
+        outs
+    })
+}
+
+/// The N² entries of M by composite rigid bodies, in `ne`'s graph.
+fn mass_outputs(ne: &mut Ne, st: &Setup) -> Vec<Id> {
     let none = Terms {
         velocity: false,
         acceleration: false,
         gravity: false,
     };
     let kinds: Vec<JointKind> = st.joints.iter().map(|j| j.kind).collect();
-    smallest(st, coefficients, a_start, |ne| {
-        // The forward pass without velocity, acceleration or gravity: only the
-        // rotations and offsets are used.
-        let links = forward(ne, &st.joints, &st.gravity, st.convention, none);
-        let n = links.len();
-        let r: Vec<[[Id; 3]; 3]> = links
-            .iter()
-            .map(|l| std::array::from_fn(|a| std::array::from_fn(|b| grade0(ne, &l.r[a][b]))))
-            .collect();
-        let offset = links.iter().map(|l| l.offset.clone()).collect();
-        let own = st.joints.iter().map(|j| own_body(ne, j)).collect();
-        let rotors: Vec<Option<G>> = st
-            .joints
-            .iter()
-            .map(|j| j.rotor.as_ref().map(|p| ne.lift(p)))
-            .collect();
-        let mut crb = Crb {
-            ne,
-            convention: st.convention,
-            r,
-            offset,
-            own,
+    // The forward pass without velocity, acceleration or gravity: only the rotations
+    // and offsets are used.
+    let links = forward(ne, &st.joints, &st.gravity, st.convention, none);
+    let n = links.len();
+    let r: Vec<[[Id; 3]; 3]> = links
+        .iter()
+        .map(|l| std::array::from_fn(|a| std::array::from_fn(|b| grade0(ne, &l.r[a][b]))))
+        .collect();
+    let offset = links.iter().map(|l| l.offset.clone()).collect();
+    let own = st.joints.iter().map(|j| own_body(ne, j)).collect();
+    let rotors: Vec<Option<G>> = st
+        .joints
+        .iter()
+        .map(|j| j.rotor.as_ref().map(|p| ne.lift(p)))
+        .collect();
+    let mut crb = Crb {
+        ne,
+        convention: st.convention,
+        r,
+        offset,
+        own,
+        memo: HashMap::new(),
+        src_memo: HashMap::new(),
+    };
+    let unit = crb.ne.zero_mono();
+    let mut m = vec![ZERO; n * n];
+    for j in 0..n {
+        let mut col = Column {
+            crb: &mut crb,
+            kinds: &kinds,
+            j,
             memo: HashMap::new(),
-            src_memo: HashMap::new(),
         };
-        let unit = crb.ne.zero_mono();
-        let mut m = vec![ZERO; n * n];
-        for j in 0..n {
-            let mut col = Column {
-                crb: &mut crb,
-                kinds: &kinds,
-                j,
-                memo: HashMap::new(),
+        for k in (0..=j).rev() {
+            let (f, nn) = col.wrench(k, &unit);
+            let u = axis(st.convention, &col.crb.r[k]);
+            let g = &mut col.crb.ne.g;
+            let mut e = match kinds[k] {
+                JointKind::Revolute => dot(g, &u, &nn),
+                JointKind::Prismatic => dot(g, &u, &f),
             };
-            for k in (0..=j).rev() {
-                let (f, nn) = col.wrench(k, &unit);
-                let u = axis(st.convention, &col.crb.r[k]);
-                let g = &mut col.crb.ne.g;
-                let mut e = match kinds[k] {
-                    JointKind::Revolute => dot(g, &u, &nn),
-                    JointKind::Prismatic => dot(g, &u, &f),
-                };
-                if k == j {
-                    if let Some(jr) = &rotors[j] {
-                        let x = col.crb.ne.apply(&unit, jr);
-                        e = col.crb.ne.g.add(e, x);
-                    }
+            if k == j {
+                if let Some(jr) = &rotors[j] {
+                    let x = col.crb.ne.apply(&unit, jr);
+                    e = col.crb.ne.g.add(e, x);
                 }
-                m[k * n + j] = e;
-                m[j * n + k] = e;
             }
+            m[k * n + j] = e;
+            m[j * n + k] = e;
         }
-        m
-    })
+    }
+    m
 }
