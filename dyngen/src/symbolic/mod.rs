@@ -434,6 +434,10 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         ne(true, false, true),
     );
     lap("Newton–Euler programs");
+    let smaller_of = |x: Option<optimize::Program>, y: Option<optimize::Program>| match (x, y) {
+        (Some(x), Some(y)) => Some(if y.size() < x.size() { y } else { x }),
+        (x, y) => x.or(y),
+    };
     let smaller = |expanded: optimize::Program, ne: Option<optimize::Program>| match ne {
         Some(p) if p.size() < expanded.size() => p,
         _ => expanded,
@@ -452,21 +456,34 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             (optimize::program(&l2, &parts)?, false)
         }
     };
-    // M expanded, as ∂τ/∂q̈ or by composite rigid bodies, whichever is smallest.
-    let mass_program = smaller(
-        optimize::program(&l2, &mass)?,
+    // M by composite rigid bodies, as ∂τ/∂q̈ or expanded, whichever is smallest; the
+    // expanded one (Symbolica's optimiser) only where the others are not well under its
+    // term count, as for C below (Stanford: 441 against 241 by composite bodies).
+    let composite = newton_euler::mass_program(&st, dyn_coefficients, l2.tail);
+    lap("M by composite rigid bodies");
+    let ne_mass = smaller_of(
+        composite,
         newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
     );
+    let mass_terms: usize = mass.iter().map(|p| p.nterms()).sum();
+    let mass_program = match ne_mass {
+        Some(p) if 10 * p.size() < 6 * mass_terms => p,
+        ne => smaller(optimize::program(&l2, &mass)?, ne),
+    };
     lap("M program");
-    let mass_program = smaller(
-        mass_program,
-        newton_euler::mass_program(&st, dyn_coefficients, l2.tail),
-    );
-    lap("M by composite rigid bodies");
-    let coriolis_program = smaller(
-        optimize::program(&l2, &coriolis)?,
-        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true),
-    );
+    // Symbolica's optimisation of the expanded C is the slow part of the build for large
+    // arms, and it never won where the Newton–Euler C is well under the expanded term
+    // count: optimised, the expanded C measured 0.8–1.7 operations per term over the
+    // robots here (Stanford: 4,518 for 2,839 terms, against 1,500 for Newton–Euler; the
+    // 3R arm: 184 for 110 terms, against 216, where the expanded form wins). So it is
+    // skipped when Newton–Euler needs under 0.6 operations per term (a choice of
+    // speed only: both programs are exact).
+    let ne_coriolis = newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true);
+    let coriolis_terms: usize = coriolis.iter().map(|p| p.nterms()).sum();
+    let coriolis_program = match ne_coriolis {
+        Some(p) if 10 * p.size() < 6 * coriolis_terms => p,
+        ne => smaller(optimize::program(&l2, &coriolis)?, ne),
+    };
     lap("C program");
     let forward = newton_euler::forward_program(&st, dyn_coefficients, l2.tail);
     lap("M and C q̇ + g program");
