@@ -475,6 +475,17 @@ impl Ne<'_> {
     }
 }
 
+/// A graded vector by monomial: ρ → (x_ρ, y_ρ, z_ρ).
+fn by_monomial(v: &GV) -> BTreeMap<Mono, [Id; 3]> {
+    let mut out: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
+    for (k, comp) in v.iter().enumerate() {
+        for (rho, x) in comp {
+            out.entry(rho.clone()).or_insert([ZERO; 3])[k] = *x;
+        }
+    }
+    out
+}
+
 /// Per-link data of the backward pass.
 #[derive(Clone)]
 struct Link {
@@ -557,14 +568,7 @@ impl Backward<'_, '_> {
                     }
                 }
                 // + Σ_ρ r_ρ × f^{λρ}_i (ρ = 1 is f itself).
-                let offset = self.links[i].offset.clone();
-                let mut by_rho: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
-                for (k, comp) in offset.iter().enumerate() {
-                    for (rho, x) in comp {
-                        by_rho.entry(rho.clone()).or_insert([ZERO; 3])[k] = *x;
-                    }
-                }
-                for (rho, r) in by_rho {
+                for (rho, r) in by_monomial(&self.links[i].offset) {
                     let fr = if rho.iter().all(|e| *e == 0) {
                         f
                     } else {
@@ -583,14 +587,7 @@ impl Backward<'_, '_> {
                         n[k] = self.ne.g.add(n[k], cn[k]);
                     }
                     // + Σ_ρ p_{i+1,ρ} × (R_{i+1} f_{i+1})^{λρ}.
-                    let offset = self.links[i + 1].offset.clone();
-                    let mut by_rho: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
-                    for (k, comp) in offset.iter().enumerate() {
-                        for (rho, x) in comp {
-                            by_rho.entry(rho.clone()).or_insert([ZERO; 3])[k] = *x;
-                        }
-                    }
-                    for (rho, p) in by_rho {
+                    for (rho, p) in by_monomial(&self.links[i + 1].offset) {
                         let shifted = mono_add(lambda, &rho);
                         let rf = self.rot_carried(i + 1, &shifted, false);
                         self.cross_into(&mut n, &p, &rf);

@@ -3,8 +3,8 @@
 //! per column as in ∂τ/∂q̈ (the unit-vector method), which grows as N² link terms.
 //!
 //! A body is (m, h, J): mass, first moment h = Σ m r and inertia J = Σ m(|r|²1 − r rᵀ)
-//! about a point, in some frame. Moving the point by −r (the body's points seen from a
-//! point r behind) gives
+//! about a point P, in some frame. About the point P − r instead (every position
+//! relative to it is r + the old one) it is
 //!
 //! h' = h + m r,  J' = J + m(|r|²1 − r rᵀ) + 2(r·h)1 − r hᵀ − h rᵀ,
 //!
@@ -152,14 +152,8 @@ impl Crb<'_, '_> {
     /// The body of `s` under L_λ seen from the point −r (r graded).
     fn shifted(&mut self, s: Src, r: &GV, lambda: &Mono) -> Body<Id> {
         let mut out = self.source(s, lambda);
-        let mut by_rho: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
-        for (k, comp) in r.iter().enumerate() {
-            for (rho, x) in comp {
-                by_rho.entry(rho.clone()).or_insert([ZERO; 3])[k] = *x;
-            }
-        }
         // Terms in h: 2(r·h)1 − r hᵀ − h rᵀ; and m r in h.
-        for (rho, rv) in &by_rho {
+        for (rho, rv) in &by_monomial(r) {
             let b = self.source(s, &mono_add(lambda, rho));
             let g = &mut self.ne.g;
             for a in 0..3 {
@@ -308,16 +302,10 @@ impl Column<'_, '_, '_> {
             let mut n: [Id; 3] = std::array::from_fn(|a| dot(g, &r[a], &cn));
             // Standard DH: + r_k × f_k (to O_{k−1}); modified: + p_{k+1} × f_k.
             let offset = match conv {
-                Convention::Standard => self.crb.offset[k].clone(),
-                Convention::Modified => self.crb.offset[k + 1].clone(),
+                Convention::Standard => &self.crb.offset[k],
+                Convention::Modified => &self.crb.offset[k + 1],
             };
-            let mut by_rho: BTreeMap<Mono, [Id; 3]> = BTreeMap::new();
-            for (a, comp) in offset.iter().enumerate() {
-                for (rho, x) in comp {
-                    by_rho.entry(rho.clone()).or_insert([ZERO; 3])[a] = *x;
-                }
-            }
-            for (rho, rv) in by_rho {
+            for (rho, rv) in by_monomial(offset) {
                 let fr = if rho.iter().all(|e| *e == 0) {
                     f
                 } else {
