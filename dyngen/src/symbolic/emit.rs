@@ -307,27 +307,22 @@ fn matrix(n: usize, entries: &[TokenStream]) -> TokenStream {
 fn ldlt_solve(n: usize, m: &[TokenStream], b: &[TokenStream]) -> TokenStream {
     let id = |name: &str, i: usize, j: usize| format_ident!("{}{}_{}", name, i, j);
     let one = |name: &str, i: usize| format_ident!("{}{}", name, i);
-    let mut out = TokenStream::new();
-    // acc − Σ x_k y_k, fused where the target has FMA.
-    let minus = |acc: TokenStream, terms: Vec<(TokenStream, TokenStream)>| {
-        terms.into_iter().fold(
+    // acc − Σ x·y over the pairs, fused where the target has FMA.
+    let minus = |acc: TokenStream, pairs: Vec<(Ident, Ident)>| {
+        pairs.into_iter().fold(
             acc,
             |acc, (x, y)| quote!(::dyngen::fma::neg_mul_add(#x, #y, #acc)),
         )
     };
+    let mut out = TokenStream::new();
     for j in 0..n {
         for k in 0..j {
             let (w, l, dk) = (id("ldlt_w", j, k), id("ldlt_l", j, k), one("ldlt_d", k));
             out.extend(quote!(let #w = #l * #dk;));
         }
         let mjj = &m[j * n + j];
-        let terms = (0..j)
-            .map(|k| {
-                let (l, w) = (id("ldlt_l", j, k), id("ldlt_w", j, k));
-                (quote!(#l), quote!(#w))
-            })
-            .collect();
-        let dj_expr = minus(quote!(#mjj), terms);
+        let pairs = (0..j).map(|k| (id("ldlt_l", j, k), id("ldlt_w", j, k)));
+        let dj_expr = minus(quote!(#mjj), pairs.collect());
         let (dj, inv) = (one("ldlt_d", j), one("ldlt_inv", j));
         let index = Literal::usize_unsuffixed(j);
         out.extend(quote! {
@@ -345,42 +340,31 @@ fn ldlt_solve(n: usize, m: &[TokenStream], b: &[TokenStream]) -> TokenStream {
         for i in j + 1..n {
             // M is symmetric: M_ij from the upper triangle, m[j][i].
             let mji = &m[j * n + i];
-            let terms = (0..j)
-                .map(|k| {
-                    let (l, w) = (id("ldlt_l", i, k), id("ldlt_w", j, k));
-                    (quote!(#l), quote!(#w))
-                })
-                .collect();
-            let e = minus(quote!(#mji), terms);
+            let pairs = (0..j).map(|k| (id("ldlt_l", i, k), id("ldlt_w", j, k)));
+            let e = minus(quote!(#mji), pairs.collect());
             let l = id("ldlt_l", i, j);
             out.extend(quote!(let #l = (#e) * #inv;));
         }
     }
     for (i, bi) in b.iter().enumerate() {
-        let terms = (0..i)
-            .map(|k| {
-                let (l, y) = (id("ldlt_l", i, k), one("ldlt_y", k));
-                (quote!(#l), quote!(#y))
-            })
-            .collect();
-        let e = minus(quote!(#bi), terms);
+        let pairs = (0..i).map(|k| (id("ldlt_l", i, k), one("ldlt_y", k)));
+        let e = minus(quote!(#bi), pairs.collect());
         let y = one("ldlt_y", i);
         out.extend(quote!(let #y = #e;));
     }
-    let mut xs = vec![TokenStream::new(); n];
     for i in (0..n).rev() {
         let (y, inv) = (one("ldlt_y", i), one("ldlt_inv", i));
-        let terms = (i + 1..n)
-            .map(|k| {
-                let (l, x) = (id("ldlt_l", k, i), one("ldlt_x", k));
-                (quote!(#l), quote!(#x))
-            })
-            .collect();
-        let e = minus(quote!(#y * #inv), terms);
+        let pairs = (i + 1..n).map(|k| (id("ldlt_l", k, i), one("ldlt_x", k)));
+        let e = minus(quote!(#y * #inv), pairs.collect());
         let x = one("ldlt_x", i);
         out.extend(quote!(let #x = #e;));
-        xs[i] = quote!(#x);
     }
+    let xs: Vec<TokenStream> = (0..n)
+        .map(|i| {
+            let x = one("ldlt_x", i);
+            quote!(#x)
+        })
+        .collect();
     let v = vector(&xs);
     quote!({ #out Ok(#v) })
 }
@@ -912,16 +896,16 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         |o, _| vector(o),
     );
     // Forward dynamics: M and C q̇ + g from one program where that is smaller, else
-    // from the two functions.
+    // from the two functions; then the unrolled LDLᵀ solve of M q̈ = τ − bias.
+    let rhs: Vec<TokenStream> = (0..n)
+        .map(|i| {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(rhs[#i])
+        })
+        .collect();
     let forward_body = match &d.programs.forward {
         Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
             let h = vector(&o[n * n..]);
-            let rhs: Vec<TokenStream> = (0..n)
-                .map(|i| {
-                    let i = Literal::usize_unsuffixed(i);
-                    quote!(rhs[#i])
-                })
-                .collect();
             let solve = ldlt_solve(n, &o[..n * n], &rhs);
             quote! {
                 let rhs = tau - (#h + #model::friction(qd, a));
@@ -931,17 +915,9 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         None => {
             let m: Vec<TokenStream> = (0..n * n)
                 .map(|k| {
-                    let (i, j) = (
-                        Literal::usize_unsuffixed(k / n),
-                        Literal::usize_unsuffixed(k % n),
-                    );
+                    let (i, j) = (k / n, k % n);
+                    let (i, j) = (Literal::usize_unsuffixed(i), Literal::usize_unsuffixed(j));
                     quote!(m[(#i, #j)])
-                })
-                .collect();
-            let rhs: Vec<TokenStream> = (0..n)
-                .map(|i| {
-                    let i = Literal::usize_unsuffixed(i);
-                    quote!(rhs[#i])
                 })
                 .collect();
             let solve = ldlt_solve(n, &m, &rhs);
@@ -1082,10 +1058,10 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     for ((l, i), f) in jobs.iter().zip(rendered) {
         formulas[*l][*i] = f;
     }
-    for i in 0..n * n {
-        let (r, c) = (i / n, i % n);
-        if c < r && formulas[0].len() == n * n {
-            formulas[0][i] = formulas[0][c * n + r].clone();
+    // M's lower triangle from the upper one.
+    for r in 0..n {
+        for c in 0..r {
+            formulas[0][r * n + c] = formulas[0][c * n + r].clone();
         }
     }
     let [m_f, c_f, g_f, cm_f] = formulas;

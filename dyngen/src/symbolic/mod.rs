@@ -434,13 +434,23 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         ne(true, false, true),
     );
     lap("Newton–Euler programs");
-    let smaller_of = |x: Option<optimize::Program>, y: Option<optimize::Program>| match (x, y) {
-        (Some(x), Some(y)) => Some(if y.size() < x.size() { y } else { x }),
-        (x, y) => x.or(y),
-    };
     let smaller = |expanded: optimize::Program, ne: Option<optimize::Program>| match ne {
         Some(p) if p.size() < expanded.size() => p,
         _ => expanded,
+    };
+    // Symbolica's optimisation of an expanded matrix (M, C) is the slow part of the
+    // build for large arms, and it never won where the Newton–Euler (or composite)
+    // program is well under the expanded term count: optimised, the expanded C measured
+    // 0.8–1.7 operations per term over the robots here (Stanford: 4,518 for 2,839
+    // terms, against 1,500 for Newton–Euler; the 3R arm: 184 for 110 terms, against
+    // 216, where the expanded form wins). So it is skipped when the other needs under
+    // 0.6 operations per term (a choice of speed only: both programs are exact).
+    let ne_or_expanded = |ne: Option<optimize::Program>, expanded: &[Poly]| {
+        let terms: usize = expanded.iter().map(|p| p.nterms()).sum();
+        match ne {
+            Some(p) if 10 * p.size() < 6 * terms => Ok(p),
+            ne => Ok::<_, DeriveError>(smaller(optimize::program(&l2, expanded)?, ne)),
+        }
     };
     let (inverse_dynamics, inverse_dynamics_direct) = match ne_tau {
         Some(p) => (p, true),
@@ -456,37 +466,33 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             (optimize::program(&l2, &parts)?, false)
         }
     };
-    // M by composite rigid bodies, as ∂τ/∂q̈ or expanded, whichever is smallest; the
-    // expanded one (Symbolica's optimiser) only where the others are not well under its
-    // term count, as for C below (Stanford: 441 against 241 by composite bodies).
+    // M by composite rigid bodies, as ∂τ/∂q̈ or expanded, whichever is smallest
+    // (Stanford: 241 operations by composite bodies against 441).
     let composite = newton_euler::mass_program(&st, dyn_coefficients, l2.tail);
     lap("M by composite rigid bodies");
-    let ne_mass = smaller_of(
-        composite,
-        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false),
-    );
-    let mass_terms: usize = mass.iter().map(|p| p.nterms()).sum();
-    let mass_program = match ne_mass {
-        Some(p) if 10 * p.size() < 6 * mass_terms => p,
-        ne => smaller(optimize::program(&l2, &mass)?, ne),
+    let by_derivative = newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false);
+    let ne_mass = match (composite, by_derivative) {
+        (Some(x), Some(y)) => Some(smaller(x, Some(y))),
+        (x, y) => x.or(y),
     };
+    let mass_program = ne_or_expanded(ne_mass, &mass)?;
     lap("M program");
-    // Symbolica's optimisation of the expanded C is the slow part of the build for large
-    // arms, and it never won where the Newton–Euler C is well under the expanded term
-    // count: optimised, the expanded C measured 0.8–1.7 operations per term over the
-    // robots here (Stanford: 4,518 for 2,839 terms, against 1,500 for Newton–Euler; the
-    // 3R arm: 184 for 110 terms, against 216, where the expanded form wins). So it is
-    // skipped when Newton–Euler needs under 0.6 operations per term (a choice of
-    // speed only: both programs are exact).
-    let ne_coriolis = newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true);
-    let coriolis_terms: usize = coriolis.iter().map(|p| p.nterms()).sum();
-    let coriolis_program = match ne_coriolis {
-        Some(p) if 10 * p.size() < 6 * coriolis_terms => p,
-        ne => smaller(optimize::program(&l2, &coriolis)?, ne),
-    };
+    let coriolis_program = ne_or_expanded(
+        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true),
+        &coriolis,
+    )?;
     lap("C program");
     let forward = newton_euler::forward_program(&st, dyn_coefficients, l2.tail);
     lap("M and C q̇ + g program");
+    let nonlinear_effects = match ne_nle {
+        Some(p) => p,
+        None => {
+            let sums: Vec<Poly> = cvec.iter().zip(&gravity).map(|(c, g)| c + g).collect();
+            optimize::program(&l2, &sums)?
+        }
+    };
+    // The joint program only where it saves operations over the two apart.
+    let forward = forward.filter(|f| f.size() < mass_program.size() + nonlinear_effects.size());
     let programs = Programs {
         mass: mass_program,
         coriolis: coriolis_program,
@@ -497,23 +503,11 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             None => optimize::program(&l2, &cvec)?,
         },
         gravity: smaller(optimize::program(&l2, &gravity)?, ne_g),
-        nonlinear_effects: match ne_nle {
-            Some(p) => p,
-            None => {
-                let sums: Vec<Poly> = cvec.iter().zip(&gravity).map(|(c, g)| c + g).collect();
-                optimize::program(&l2, &sums)?
-            }
-        },
+        nonlinear_effects,
         inverse_dynamics,
         inverse_dynamics_direct,
         regressor: newton_euler::regressor_program(&st, dyn_coefficients, kk),
-        forward: None,
-    };
-    // The joint program only where it saves operations over the two apart.
-    let programs = Programs {
-        forward: forward
-            .filter(|f| f.size() < programs.mass.size() + programs.nonlinear_effects.size()),
-        ..programs
+        forward,
     };
     lap("c, g programs");
     Ok(Derivation {

@@ -24,7 +24,7 @@ type Body<T> = [T; 10];
 const J_AT: [[usize; 3]; 3] = [[4, 7, 8], [7, 5, 9], [8, 9, 6]];
 
 /// Where a body under a shift comes from.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Src {
     /// Standard DH: link i and its children, about O_i in frame i.
     Base(usize),
@@ -42,7 +42,7 @@ struct Crb<'a, 'b> {
     /// The composite C_i under L_λ: standard DH about O_{i−1} in frame i, modified DH
     /// about O_i in frame i.
     memo: HashMap<(usize, Mono), Body<Id>>,
-    src_memo: HashMap<(usize, bool, Mono), Body<Id>>,
+    src_memo: HashMap<(Src, Mono), Body<Id>>,
 }
 
 /// The single, unit-monomial part of a value that depends on no parameter; anything
@@ -85,33 +85,31 @@ impl Crb<'_, '_> {
         std::array::from_fn(|k| self.ne.g.add(x[k], y[k]))
     }
 
+    /// Link i's own body under L_λ.
+    fn own_at(&mut self, i: usize, lambda: &Mono) -> Body<Id> {
+        let own = self.own[i].clone();
+        std::array::from_fn(|k| self.ne.apply(lambda, &own[k]))
+    }
+
     /// (m, R h, R J Rᵀ).
     fn rotate(&mut self, r: &[[Id; 3]; 3], b: &Body<Id>) -> Body<Id> {
         let g = &mut self.ne.g;
-        let dot = |g: &mut Graph, x: [Id; 3], y: [Id; 3]| {
-            let mut acc = ZERO;
-            for k in 0..3 {
-                let t = g.mul(x[k], y[k]);
-                acc = g.add(acc, t);
-            }
-            acc
-        };
         let mut out = [ZERO; 10];
         out[0] = b[0];
         for a in 0..3 {
-            out[1 + a] = dot(g, r[a], [b[1], b[2], b[3]]);
+            out[1 + a] = dot(g, &r[a], &[b[1], b[2], b[3]]);
         }
         // T = R J, then (T Rᵀ)_ab = T_a · R_b.
         let t: [[Id; 3]; 3] = std::array::from_fn(|a| {
             std::array::from_fn(|d| {
                 let col = [b[J_AT[0][d]], b[J_AT[1][d]], b[J_AT[2][d]]];
-                dot(g, r[a], col)
+                dot(g, &r[a], &col)
             })
         });
         for (a, row) in J_AT.iter().enumerate() {
             for (b2, &k) in row.iter().enumerate() {
                 if b2 >= a {
-                    out[k] = dot(g, t[a], r[b2]);
+                    out[k] = dot(g, &t[a], &r[b2]);
                 }
             }
         }
@@ -120,17 +118,13 @@ impl Crb<'_, '_> {
 
     /// The unshifted body a shift reads.
     fn source(&mut self, s: Src, lambda: &Mono) -> Body<Id> {
-        let key = match s {
-            Src::Base(i) => (i, false, lambda.clone()),
-            Src::Rotated(i) => (i, true, lambda.clone()),
-        };
+        let key = (s, lambda.clone());
         if let Some(b) = self.src_memo.get(&key) {
             return *b;
         }
         let b = match s {
             Src::Base(i) => {
-                let own = self.own[i].clone();
-                let mut b: Body<Id> = std::array::from_fn(|k| self.ne.apply(lambda, &own[k]));
+                let mut b = self.own_at(i, lambda);
                 if i + 1 < self.own.len() {
                     let child = self.composite(i + 1, lambda);
                     let r = self.r[i + 1];
@@ -216,8 +210,7 @@ impl Crb<'_, '_> {
                 self.shifted(Src::Base(i), &r, lambda)
             }
             Convention::Modified => {
-                let own = self.own[i].clone();
-                let mut b: Body<Id> = std::array::from_fn(|k| self.ne.apply(lambda, &own[k]));
+                let mut b = self.own_at(i, lambda);
                 if i + 1 < self.own.len() {
                     let p = self.offset[i + 1].clone();
                     let c = self.shifted(Src::Rotated(i + 1), &p, lambda);
