@@ -21,7 +21,7 @@ total() {
 }
 echo "| function | instructions per call |"
 echo "| --- | ---: |"
-for f in inverse_dynamics mass_matrix gravity coriolis_vector sin_cos; do
+for f in inverse_dynamics mass_matrix gravity coriolis_vector forward_dynamics sin_cos; do
     base=$(total "$f" 0)
     full=$(total "$f" "$calls")
     echo "| \`$f\` | $(( (full - base) / calls )) |"

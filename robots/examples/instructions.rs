@@ -43,12 +43,18 @@ fn main() {
     let mut sink = 0.0;
     for i in 0..calls {
         let (q, qd, qdd) = black_box(&states[i % 64]);
+        // Every output goes through black_box: summing one entry would let the
+        // optimiser drop the work of the others from the inlined call.
         sink += match function.as_str() {
-            "inverse_dynamics" => Stanford::inverse_dynamics(q, qd, qdd, &a)[0],
-            "mass_matrix" => Stanford::mass_matrix(q, &a)[(0, 0)],
-            "gravity" => Stanford::gravity(q, &a)[1],
-            "coriolis_vector" => Stanford::coriolis_vector(q, qd, &a)[0],
-            "sin_cos" => dyngen::trig::sin_cos(q[0]).0,
+            "inverse_dynamics" => black_box(Stanford::inverse_dynamics(q, qd, qdd, &a))[0],
+            "mass_matrix" => black_box(Stanford::mass_matrix(q, &a))[(0, 0)],
+            "gravity" => black_box(Stanford::gravity(q, &a))[1],
+            "coriolis_vector" => black_box(Stanford::coriolis_vector(q, qd, &a))[0],
+            "forward_dynamics" => match Stanford::forward_dynamics(q, qd, qd, &a) {
+                Ok(v) => black_box(v)[0],
+                Err(_) => 0.0,
+            },
+            "sin_cos" => black_box(dyngen::trig::sin_cos(q[0])).0,
             other => {
                 eprintln!("unknown function {other}");
                 std::process::exit(2);
