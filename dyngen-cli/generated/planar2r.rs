@@ -317,9 +317,8 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 2usize> {
-        let [_, q2] = q.data.0[0];
+        let (s2, c2) = ::dyngen::trig::sin_cos(q.data.0[0][1]);
         let [a1, a2, a3, _, _] = a.data.0[0];
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (mut w0, mut w1, mut w2): (T, T, T);
         let mut o = [T::zero(); 4usize];
         o[1] = c2 * a2;
@@ -345,10 +344,9 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 2usize> {
-        let [_, q2] = q.data.0[0];
+        let (s2, c2) = ::dyngen::trig::sin_cos(q.data.0[0][1]);
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, _, _] = a.data.0[0];
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (mut w0, mut w1, mut w2, mut w3, mut w4): (T, T, T, T, T);
         let mut o = [T::zero(); 4usize];
         w0 = s2 * a2;
@@ -373,10 +371,9 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let [_, q2] = q.data.0[0];
+        let (s2, c2) = ::dyngen::trig::sin_cos(q.data.0[0][1]);
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, _, _] = a.data.0[0];
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (
             mut w0,
             mut w1,
@@ -411,9 +408,11 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let [q1, q2] = q.data.0[0];
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
+            q.data.0[0][0],
+            q.data.0[0][1],
+        ]);
         let [_, _, _, a4, a5] = a.data.0[0];
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (mut w0, mut w1, mut w2, mut w3, mut w4, mut w5): (T, T, T, T, T, T);
         let mut o = [T::zero(); 2usize];
         w3 = ::dyngen::fma::mul_sub(c1, c2, s1 * s2);
@@ -433,10 +432,12 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let [q1, q2] = q.data.0[0];
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
+            q.data.0[0][0],
+            q.data.0[0][1],
+        ]);
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, a4, a5] = a.data.0[0];
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (
             mut w0,
             mut w1,
@@ -478,11 +479,13 @@ impl Planar2R {
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let [q1, q2] = q.data.0[0];
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
+            q.data.0[0][0],
+            q.data.0[0][1],
+        ]);
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
         let [a1, a2, a3, a4, a5] = a.data.0[0];
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (
             mut w0,
             mut w1,
@@ -602,10 +605,9 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> T {
-        let [_, q2] = q.data.0[0];
+        let (s2, c2) = ::dyngen::trig::sin_cos(q.data.0[0][1]);
         let [qd1, qd2] = qd.data.0[0];
         let [a1, a2, a3, _, _] = a.data.0[0];
-        let (s2, c2) = ::dyngen::trig::sin_cos(q2);
         let (
             mut w0,
             mut w1,
@@ -632,9 +634,11 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> T {
-        let [q1, q2] = q.data.0[0];
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
+            q.data.0[0][0],
+            q.data.0[0][1],
+        ]);
         let [_, _, _, a4, a5] = a.data.0[0];
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (mut w0, mut w1, mut w2): (T, T, T);
         w0 = s2 * c1;
         w1 = s1 * c2;
@@ -648,10 +652,12 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 5usize> {
-        let [q1, q2] = q.data.0[0];
+        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
+            q.data.0[0][0],
+            q.data.0[0][1],
+        ]);
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([q1, q2]);
         let (
             mut w0,
             mut w1,

@@ -457,17 +457,29 @@ fn operation_counts_match_the_emitted_code() {
                 (e[0], e[1]),
                 "{file}: {name}: operators in the body vs OPERATIONS"
             );
-            // `sin_cos(q)` once per joint, or `sin_cos_all([q1, q2, ...])` for several.
+            // `sin_cos(q…)` once per joint, or `sin_cos_all([q…, q…, ...])` for several
+            // (the angles are indexing expressions, `q.data.0[0][k]`).
             let text = quote::quote!(#body).to_string();
             let mut calls = text.matches("sin_cos (").count();
             for (at, _) in text.match_indices("sin_cos_all ([") {
-                let args = &text[at..];
-                let args = &args[..args.find(']').unwrap()];
-                // (The formatted file may end the list with a comma.)
-                calls += args["sin_cos_all ([".len()..]
-                    .split(',')
-                    .filter(|a| !a.trim().is_empty())
-                    .count();
+                // Top-level elements of the array: commas at bracket depth 0, up to
+                // its closing bracket (the formatted file may end it with a comma).
+                let (mut depth, mut elems, mut empty) = (0i32, 0, true);
+                for ch in text[at + "sin_cos_all ([".len()..].chars() {
+                    match ch {
+                        '[' | '(' => depth += 1,
+                        ']' | ')' if depth == 0 => break,
+                        ']' | ')' => depth -= 1,
+                        ',' if depth == 0 => {
+                            elems += usize::from(!empty);
+                            empty = true;
+                            continue;
+                        }
+                        _ => {}
+                    }
+                    empty &= ch.is_whitespace();
+                }
+                calls += elems + usize::from(!empty);
             }
             assert_eq!(calls, e[3], "{file}: {name}: sin_cos calls");
             names.push((name, e));

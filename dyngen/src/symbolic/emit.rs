@@ -223,17 +223,44 @@ fn var_ident(d: &Derivation) -> impl Fn(usize) -> Ident + '_ {
     move |v| format_ident!("{}", d.var_name(v))
 }
 
-/// Destructures the inputs and computes sin/cos (and signs of q̇) for the variables
-/// the body used.
+/// Computes sin/cos, then destructures the inputs (and signs of q̇), for the
+/// variables the body used.
 fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) -> TokenStream {
     let n = d.n();
     let mut out = TokenStream::new();
-    let need_q: Vec<bool> = (0..n)
-        .map(|i| used.contains(&i) || used.contains(&(n + i)) || used.contains(&(2 * n + i)))
-        .collect();
+    // q_i itself (a prismatic joint's length); sin/cos read q directly.
+    let need_q: Vec<bool> = (0..n).map(|i| used.contains(&(2 * n + i))).collect();
     let need_qd: Vec<bool> = (0..n)
         .map(|i| used.contains(&(3 * n + i)) || used.contains(&(5 * n + i)))
         .collect();
+    if inputs.contains(&"q") {
+        let joints: Vec<usize> = (0..n)
+            .filter(|&i| {
+                d.kinds[i] == JointKind::Revolute && (used.contains(&i) || used.contains(&(n + i)))
+            })
+            .collect();
+        let s: Vec<Ident> = joints.iter().map(|i| format_ident!("s{}", i + 1)).collect();
+        let c: Vec<Ident> = joints.iter().map(|i| format_ident!("c{}", i + 1)).collect();
+        // The angles straight from q: with the sines and cosines computed before
+        // anything else is loaded, nothing is live across the (out-of-line) call, and
+        // the coefficients are read from `a` where they are used instead of being
+        // copied to the stack before the call and back after it.
+        let q: Vec<TokenStream> = joints
+            .iter()
+            .map(|i| {
+                let k = Literal::usize_unsuffixed(*i);
+                quote!(q.data.0[0][#k])
+            })
+            .collect();
+        match joints.len() {
+            0 => {}
+            // One joint: the scalar path; several: two at a time (`sin_cos_all`).
+            1 => out.extend(quote!(let (#(#s)*, #(#c)*) = ::dyngen::trig::sin_cos(#(#q)*);)),
+            _ => out.extend(
+                quote!(let ([#(#s),*], [#(#c),*]) = ::dyngen::trig::sin_cos_all([#(#q),*]);),
+            ),
+        }
+    }
     for inp in inputs {
         let (start, count, src) = match *inp {
             "q" => (2 * n, n, format_ident!("q")),
@@ -259,24 +286,6 @@ fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) -> TokenStr
             .collect();
         if names.iter().any(|t| t.to_string() != "_") {
             out.extend(quote!(let [#(#names),*] = #src.data.0[0];));
-        }
-    }
-    if inputs.contains(&"q") {
-        let joints: Vec<usize> = (0..n)
-            .filter(|&i| {
-                d.kinds[i] == JointKind::Revolute && (used.contains(&i) || used.contains(&(n + i)))
-            })
-            .collect();
-        let s: Vec<Ident> = joints.iter().map(|i| format_ident!("s{}", i + 1)).collect();
-        let c: Vec<Ident> = joints.iter().map(|i| format_ident!("c{}", i + 1)).collect();
-        let q: Vec<Ident> = joints.iter().map(|i| format_ident!("q{}", i + 1)).collect();
-        match joints.len() {
-            0 => {}
-            // One joint: the scalar path; several: two at a time (`sin_cos_all`).
-            1 => out.extend(quote!(let (#(#s)*, #(#c)*) = ::dyngen::trig::sin_cos(#(#q)*);)),
-            _ => out.extend(
-                quote!(let ([#(#s),*], [#(#c),*]) = ::dyngen::trig::sin_cos_all([#(#q),*]);),
-            ),
         }
     }
     for i in 0..n {
