@@ -6,9 +6,11 @@
 //!
 //! sin y ≈ y + S₁y³ + … + S₆y¹³,   cos y ≈ 1 − y²/2 + C₁y⁴ + … + C₆y¹⁴,
 //!
-//! and the quadrant n mod 4. fdlibm documents an error below 1 ulp for both kernels;
-//! the tests compare with the platform's `sin`/`cos` over ±10⁶ rad. `std`'s
-//! `f64::sin_cos` calls `sin` and `cos` separately, reducing the argument twice.
+//! and the quadrant n mod 4 (in the two- and four-lane forms, the kernels' Horner steps
+//! are fused multiply–adds where the target has FMA). fdlibm documents an error below
+//! 1 ulp for both kernels; the tests compare with the platform's `sin`/`cos` over
+//! ±10⁶ rad. `std`'s `f64::sin_cos` calls `sin` and `cos` separately, reducing the
+//! argument twice.
 //! Arguments beyond 2²⁰·π/2 (where the three-part reduction runs out of bits), NaN
 //! and ±∞ go to the scalar's own `sin_cos`. Other scalar types (f32, dual numbers,
 //! intervals) always use their own `sin_cos`.
@@ -139,23 +141,36 @@ const PAIR_LIMIT: f64 = 823_549.6;
 /// 1.5·2⁵²: x·2/π + ROUND rounds to an integer whose low bits are those of n.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
-/// (sin x_i, cos x_i) for every element. For `f64`, when every |x_i| < 823 549.6 (the
-/// common case, tested once), all lanes at once: groups of four in AVX2 registers
-/// ([`sin_cos_quad`], built for targets with AVX2) or of two in SSE2 registers
-/// ([`sin_cos_pair`]), the last group padded with its last angle; ≤ 1 ulp as
-/// [`sin_cos_f64`]. Otherwise (NaN, ±∞, huge angles) a cold path that gives the
-/// in-range elements the same bits and the others [`sin_cos`]. Other scalars
-/// element by element with their own `sin_cos`.
+/// (sin x_i, cos x_i) for every element: for `f64` two joints at a time in SSE2
+/// registers ([`sin_cos_pair`], ≤ 1 ulp as [`sin_cos_f64`]), any element out of its
+/// range (or a lone last one) through [`sin_cos`]; other scalars element by element
+/// with their own `sin_cos`.
 #[inline]
 pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> ([T; M], [T; M]) {
     let mut s = [T::zero(); M];
     let mut c = [T::zero(); M];
     if let Some(v) = (&x as &dyn Any).downcast_ref::<[f64; M]>() {
-        let (sf, cf) = if v.iter().all(|x| x.abs() < PAIR_LIMIT) {
-            sin_cos_in_range(v)
-        } else {
-            sin_cos_mixed(v)
-        };
+        let mut sf = [0.0f64; M];
+        let mut cf = [0.0f64; M];
+        let mut i = 0;
+        while i < M {
+            #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+            if i + 3 < M && v[i..i + 4].iter().all(|x| x.abs() < PAIR_LIMIT) {
+                let (s4, c4) = sin_cos_quad([v[i], v[i + 1], v[i + 2], v[i + 3]]);
+                sf[i..i + 4].copy_from_slice(&s4);
+                cf[i..i + 4].copy_from_slice(&c4);
+                i += 4;
+                continue;
+            }
+            if i + 1 < M && v[i].abs() < PAIR_LIMIT && v[i + 1].abs() < PAIR_LIMIT {
+                let ((s0, s1), (c0, c1)) = sin_cos_pair(v[i], v[i + 1]);
+                (sf[i], sf[i + 1], cf[i], cf[i + 1]) = (s0, s1, c0, c1);
+                i += 2;
+            } else {
+                (sf[i], cf[i]) = sin_cos(v[i]);
+                i += 1;
+            }
+        }
         for k in 0..M {
             s[k] = T::from_subset(&sf[k]);
             c[k] = T::from_subset(&cf[k]);
@@ -164,51 +179,6 @@ pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> 
     }
     for k in 0..M {
         (s[k], c[k]) = sin_cos(x[k]);
-    }
-    (s, c)
-}
-
-/// Lanes per group of [`sin_cos_in_range`].
-#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
-const LANES: usize = 4;
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
-const LANES: usize = 2;
-
-/// [`sin_cos_all`] for f64 with every |x_i| < [`PAIR_LIMIT`]: no branches beyond the
-/// loop over groups, which the optimiser unrolls for a fixed M.
-#[inline]
-fn sin_cos_in_range<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
-    let (mut s, mut c) = ([0.0f64; M], [0.0f64; M]);
-    let mut i = 0;
-    while i < M {
-        let lane = |k: usize| v[(i + k).min(M - 1)];
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
-        let (sg, cg) = sin_cos_quad([lane(0), lane(1), lane(2), lane(3)]);
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
-        let (sg, cg) = {
-            let ((s0, s1), (c0, c1)) = sin_cos_pair(lane(0), lane(1));
-            ([s0, s1], [c0, c1])
-        };
-        for k in 0..LANES.min(M - i) {
-            s[i + k] = sg[k];
-            c[i + k] = cg[k];
-        }
-        i += LANES;
-    }
-    (s, c)
-}
-
-/// [`sin_cos_all`] for f64 when some element is out of range or not finite: the
-/// others as in [`sin_cos_in_range`] (the same bits), those through [`sin_cos`].
-#[cold]
-#[inline(never)]
-fn sin_cos_mixed<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
-    let inside = |x: f64| x.abs() < PAIR_LIMIT;
-    let (mut s, mut c) = sin_cos_in_range(&v.map(|x| if inside(x) { x } else { 0.0 }));
-    for k in 0..M {
-        if !inside(v[k]) {
-            (s[k], c[k]) = sin_cos(v[k]);
-        }
     }
     (s, c)
 }
@@ -555,10 +525,10 @@ mod tests {
         assert_eq!((s[2], c[2]), 3.0f32.sin_cos());
     }
 
-    /// Odd and even lengths (the last group padded), one element out of range or NaN
-    /// leaving the others' bits as they were.
+    /// Odd and even lengths; one element out of range or NaN anywhere leaves the
+    /// others within 1 ulp (its group falls back to pairs or the scalar path).
     #[test]
-    fn all_at_once_any_length_same_bits_beside_fallbacks() {
+    fn all_at_once_any_length_beside_fallbacks() {
         let mut rng = Rng(0x0bad_5eed_1234_5678);
         let x: [f64; 7] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * 10.0);
         let check = |s: &[f64], c: &[f64], x: &[f64]| {
@@ -578,7 +548,8 @@ mod tests {
                 y[at] = bad;
                 let (s, c) = sin_cos_all(y);
                 for i in (0..7).filter(|i| *i != at) {
-                    assert_eq!((s[i].to_bits(), c[i].to_bits()), (s7[i].to_bits(), c7[i].to_bits()));
+                    assert!(ulps(s[i], s7[i]) <= 1 && ulps(c[i], c7[i]) <= 1);
+                    assert!(ulps(s[i], y[i].sin()) <= 1 && ulps(c[i], y[i].cos()) <= 1);
                 }
                 let (ws, wc) = sin_cos(bad);
                 assert!(s[at].to_bits() == ws.to_bits() && c[at].to_bits() == wc.to_bits());
