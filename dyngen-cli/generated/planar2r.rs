@@ -413,13 +413,13 @@ impl Planar2R {
             q.data.0[0][1],
         ]);
         let [_, _, _, a4, a5] = a.data.0[0];
-        let (mut w0, mut w1, mut w2, mut w3, mut w4, mut w5): (T, T, T, T, T, T);
+        let (mut w0, mut w1, mut w2, mut w3): (T, T, T, T);
         let mut o = [T::zero(); 2usize];
-        w3 = ::dyngen::fma::mul_sub(c1, c2, s1 * s2);
-        w4 = w3 * a5;
-        w5 = ::dyngen::fma::mul_add(c1, a4, w4);
-        o[0] = w5;
-        o[1] = w4;
+        o[0] = s1 * s2;
+        o[1] = c1 * c2;
+        o[0] = o[1] - o[0];
+        o[1] = a5 * o[0];
+        o[0] = ::dyngen::fma::mul_add(c1, a4, o[1]);
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )

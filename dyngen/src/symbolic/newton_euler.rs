@@ -1032,9 +1032,9 @@ fn choose_pivots(
 /// The reachable part of the graph as a program, nodes in creation (topological) order.
 /// The smaller of the program as built and its [`factored`] form.
 fn lower_best(g: &Graph, outs: &[Id]) -> Program {
-    let plain = lower(g, outs);
+    let plain = lower(g, outs).fold_negations();
     let (fg, fouts) = factored(g, outs);
-    let f = lower(&fg, &fouts);
+    let f = lower(&fg, &fouts).fold_negations();
     if f.size() < plain.size() {
         f
     } else {

@@ -97,6 +97,129 @@ impl Program {
     }
 }
 
+/// A slot that instructions write: (kind, index).
+fn written(s: &Slot) -> Option<(u8, usize)> {
+    match s {
+        Slot::Var(_) | Slot::Const(_) => None,
+        Slot::Temp(i) => Some((0, *i)),
+        Slot::Out(i) => Some((1, *i)),
+    }
+}
+
+fn reads(op: &Op) -> Vec<&Slot> {
+    match op {
+        Op::Add(v) | Op::Mul(v) => v.iter().collect(),
+        Op::Sub(a, b) => vec![a, b],
+        Op::Pow(a, _) | Op::Neg(a) | Op::Assign(a) => vec![a],
+    }
+}
+
+impl Program {
+    /// Removes negations another instruction can absorb at no cost (each is counted
+    /// as an addition): t = −x read only by u + t or u − t becomes u − x or u + x;
+    /// t = −x of an x = a − b read only there becomes t = b − a. The programs reuse
+    /// slots, so a rewrite applies only where no operand it moves is overwritten in
+    /// between.
+    pub fn fold_negations(mut self) -> Program {
+        // Each pass applies the rewrites that touch disjoint instructions.
+        while self.fold_pass() {}
+        self
+    }
+
+    fn fold_pass(&mut self) -> bool {
+        let n = self.instrs.len();
+        // Uses of each definition (usize::MAX: a final output value), and the
+        // definition each read sees.
+        let mut uses: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut def_of: Vec<Vec<Option<usize>>> = Vec::with_capacity(n);
+        let mut last: std::collections::HashMap<(u8, usize), usize> = Default::default();
+        let mut writes: std::collections::HashMap<(u8, usize), Vec<usize>> = Default::default();
+        for (j, ins) in self.instrs.iter().enumerate() {
+            let mut seen = Vec::new();
+            for s in reads(&ins.op) {
+                let d = written(s).and_then(|k| last.get(&k).copied());
+                if let Some(d) = d {
+                    uses[d].push(j);
+                }
+                seen.push(d);
+            }
+            def_of.push(seen);
+            if let Some(k) = written(&ins.out) {
+                last.insert(k, j);
+                writes.entry(k).or_default().push(j);
+            }
+        }
+        for (k, d) in &last {
+            if k.0 == 1 {
+                uses[*d].push(usize::MAX);
+            }
+        }
+        // Whether slot `s` is written strictly between instructions `from` and `to`.
+        let overwritten = |s: &Slot, from: usize, to: usize| {
+            written(s).is_some_and(|k| {
+                writes
+                    .get(&k)
+                    .is_some_and(|w| w.iter().any(|&i| i > from && i < to))
+            })
+        };
+        let mut touched = vec![false; n];
+        let mut removed = vec![false; n];
+        let mut changed = false;
+        for j in 0..n {
+            let Op::Neg(x) = self.instrs[j].op.clone() else {
+                continue;
+            };
+            if touched[j] {
+                continue;
+            }
+            let t = self.instrs[j].out.clone();
+            // −x absorbed by its one reader.
+            if let [k] = uses[j][..] {
+                if k != usize::MAX && !touched[k] && !overwritten(&x, j, k) {
+                    let new = match &self.instrs[k].op {
+                        Op::Add(v) if v.len() == 2 && (v[0] == t) != (v[1] == t) => {
+                            let u = if v[0] == t { &v[1] } else { &v[0] };
+                            Some(Op::Sub(u.clone(), x.clone()))
+                        }
+                        Op::Sub(u, b) if *b == t && *u != t => {
+                            Some(Op::Add(vec![u.clone(), x.clone()]))
+                        }
+                        _ => None,
+                    };
+                    if let Some(op) = new {
+                        self.instrs[k].op = op;
+                        removed[j] = true;
+                        (touched[j], touched[k], changed) = (true, true, true);
+                        continue;
+                    }
+                }
+            }
+            // −(a − b) = b − a, the difference read only here.
+            if let Some(i) = def_of[j][0] {
+                if let Op::Sub(a, b) = self.instrs[i].op.clone() {
+                    let single = uses[i][..] == [j];
+                    // a and b as they were at i: not overwritten by i itself either.
+                    let out_i = written(&self.instrs[i].out);
+                    let kept = |s: &Slot| written(s).is_none() || written(s) != out_i;
+                    let kept = kept(&a) && kept(&b);
+                    let kept = kept && !overwritten(&a, i, j) && !overwritten(&b, i, j);
+                    if single && !touched[i] && kept {
+                        self.instrs[j].op = Op::Sub(b, a);
+                        removed[i] = true;
+                        (touched[i], touched[j], changed) = (true, true, true);
+                    }
+                }
+            }
+        }
+        let mut k = 0;
+        self.instrs.retain(|_| {
+            k += 1;
+            !removed[k - 1]
+        });
+        changed
+    }
+}
+
 /// Optimises `outputs` (stage-2 polynomials) jointly into one program.
 pub fn program(l: &Layout, outputs: &[Poly]) -> Result<Program, DeriveError> {
     if outputs.iter().all(|p| p.is_zero()) {
@@ -163,7 +286,8 @@ pub fn program(l: &Layout, outputs: &[Poly]) -> Result<Program, DeriveError> {
         instrs,
         temps: exported.temporary_count,
         outputs: exported.output_count,
-    })
+    }
+    .fold_negations())
 }
 
 /// Appends `out = op`, with a factor −1 of a product written as a negation (Symbolica
@@ -199,4 +323,94 @@ fn push_normalised(instrs: &mut Vec<Instr>, out: Slot, op: Op) {
         }
     }
     instrs.push(Instr { out, op });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(p: &Program, vars: &[f64]) -> Vec<f64> {
+        let mut temps = vec![0.0; p.temps];
+        let mut outs = vec![0.0; p.outputs];
+        let get = |s: &Slot, t: &[f64], o: &[f64]| match s {
+            Slot::Var(v) => vars[*v],
+            Slot::Const(c) => *c,
+            Slot::Temp(i) => t[*i],
+            Slot::Out(i) => o[*i],
+        };
+        for ins in &p.instrs {
+            let v = match &ins.op {
+                Op::Add(v) => v.iter().map(|s| get(s, &temps, &outs)).sum(),
+                Op::Mul(v) => v.iter().map(|s| get(s, &temps, &outs)).product(),
+                Op::Sub(a, b) => get(a, &temps, &outs) - get(b, &temps, &outs),
+                Op::Neg(a) => -get(a, &temps, &outs),
+                Op::Pow(b, e) => get(b, &temps, &outs).powi(*e as i32),
+                Op::Assign(a) => get(a, &temps, &outs),
+            };
+            match ins.out {
+                Slot::Temp(i) => temps[i] = v,
+                Slot::Out(i) => outs[i] = v,
+                _ => unreachable!(),
+            }
+        }
+        outs
+    }
+
+    fn ins(out: Slot, op: Op) -> Instr {
+        Instr { out, op }
+    }
+
+    /// The patterns of Symbolica's exports (slots reused, negations in place, an
+    /// output negated and then overwritten) and of the Newton–Euler programs: the
+    /// folded program computes the same outputs with fewer negations, and leaves
+    /// alone those it cannot absorb.
+    #[test]
+    fn folded_negations_keep_the_values() {
+        use Slot::{Out as O, Temp as T, Var as V};
+        let p = Program {
+            instrs: vec![
+                // w0 = −v0; w0 = w0 + v1 (→ v1 − v0)
+                ins(T(0), Op::Neg(V(0))),
+                ins(T(0), Op::Add(vec![T(0), V(1)])),
+                // o1 = v2 − v1; o1 = −o1 (→ v1 − v2)
+                ins(O(1), Op::Sub(V(2), V(1))),
+                ins(O(1), Op::Neg(O(1))),
+                // o0 = v3 · v4; o0 = −o0; w1 = w0 − o0 (→ w0 + o0); o0 overwritten
+                ins(O(0), Op::Mul(vec![V(3), V(4)])),
+                ins(O(0), Op::Neg(O(0))),
+                ins(T(1), Op::Sub(T(0), O(0))),
+                ins(O(0), Op::Mul(vec![T(1), V(2)])),
+                // w2 = −v1 read twice: kept.
+                ins(T(2), Op::Neg(V(1))),
+                ins(O(2), Op::Mul(vec![T(2), T(2)])),
+                // w3 = −v0 in a sum of three terms: kept.
+                ins(T(3), Op::Neg(V(0))),
+                ins(O(3), Op::Add(vec![T(3), V(1), V(2)])),
+                // w4 = w4 − v1 with w4 = v2 first: −(w4 − v1) must not read the new w4.
+                ins(T(4), Op::Assign(V(2))),
+                ins(T(4), Op::Sub(T(4), V(1))),
+                ins(O(4), Op::Neg(T(4))),
+                // w5 = −v3 read by o5 = v0 − w5 (→ v0 + v3).
+                ins(T(5), Op::Neg(V(3))),
+                ins(O(5), Op::Sub(V(0), T(5))),
+            ],
+            temps: 6,
+            outputs: 6,
+        };
+        let negs = |p: &Program| {
+            p.instrs
+                .iter()
+                .filter(|i| matches!(i.op, Op::Neg(_)))
+                .count()
+        };
+        let f = p.clone().fold_negations();
+        assert_eq!(negs(&p), 7);
+        // Kept: w2 (read twice), w3 (three-term sum), and o4 = −(w4 − v1), whose
+        // difference overwrote its own operand w4.
+        assert_eq!(negs(&f), 3, "{:#?}", f.instrs);
+        assert!(f.size() < p.size());
+        for vars in [[0.3, -1.2, 2.5, 0.7, -0.4], [1.0, 2.0, 3.0, 4.0, 5.0]] {
+            assert_eq!(run(&p, &vars), run(&f, &vars));
+        }
+    }
 }
