@@ -5,7 +5,7 @@
 //! sub-polynomials across all outputs of the function, and fills the result matrix
 //! through `ArrayStorage`: no loops, no heap, no indexing that could panic.
 
-use super::optimize::{Op, Program, Slot};
+use super::optimize::{Chains, Op, Program, Slot};
 use super::setup::TailVar;
 use super::spec::{Elementary, Expr, Ratio};
 use super::{Derivation, PolyData, Term};
@@ -1610,50 +1610,27 @@ struct Fusion {
 
 /// A two-factor product into a temporary is fused into the sum or difference that
 /// reads it when that is its only use and neither factor is overwritten in between
-/// (the programs reuse temporaries).
+/// (the programs reuse temporaries; [`Chains`]).
 fn fused_products(prog: &Program) -> Fusion {
     let n = prog.instrs.len();
     let mut fusion = Fusion {
         into: vec![None; n],
         from: vec![Vec::new(); n],
     };
-    // Last definition of each temporary; uses of each definition.
-    let mut def: HashMap<usize, usize> = HashMap::new();
-    let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
-    let mut writes: HashMap<usize, Vec<usize>> = HashMap::new();
-    let operands = |op: &Op| -> Vec<Slot> {
-        match op {
-            Op::Add(v) | Op::Mul(v) => v.clone(),
-            Op::Sub(a, b) => vec![a.clone(), b.clone()],
-            Op::Pow(a, _) | Op::Neg(a) | Op::Assign(a) => vec![a.clone()],
-        }
-    };
-    for (j, ins) in prog.instrs.iter().enumerate() {
-        for (k, s) in operands(&ins.op).iter().enumerate() {
-            if let Slot::Temp(t) = s {
-                if let Some(&i) = def.get(t) {
-                    uses[i].push((j, k));
-                }
-            }
-        }
-        if let Slot::Temp(t) = ins.out {
-            def.insert(t, j);
-            writes.entry(t).or_default().push(j);
-        }
-    }
-    let written_between = |s: &Slot, i: usize, j: usize| match s {
-        Slot::Temp(t) => writes
-            .get(t)
-            .is_some_and(|w| w.iter().any(|&x| x > i && x < j)),
-        Slot::Out(_) => true,
-        Slot::Var(_) | Slot::Const(_) => false,
-    };
+    let ch = Chains::new(prog);
     for (i, ins) in prog.instrs.iter().enumerate() {
         let (Op::Mul(v), Slot::Temp(_)) = (&ins.op, &ins.out) else {
             continue;
         };
-        let [(j, k)] = uses[i][..] else { continue };
-        if v.len() != 2 || v.iter().any(|s| written_between(s, i, j)) {
+        let Some((j, k)) = ch.single_reader(i) else {
+            continue;
+        };
+        // A factor in an output slot is left unfused, as before the chains were
+        // shared: they would allow it where the slot is not rewritten in between (a
+        // few more fusions in the 3R and cylindrical arms' Symbolica programs), a
+        // change of the emitted code kept for a change of its own.
+        let moved = |s: &Slot| matches!(s, Slot::Out(_)) || ch.overwritten(s, i, j);
+        if v.len() != 2 || v.iter().any(moved) {
             continue;
         }
         let ok = match &prog.instrs[j].op {

@@ -1029,8 +1029,8 @@ fn choose_pivots(
     )
 }
 
-/// The reachable part of the graph as a program, nodes in creation (topological) order.
-/// The smaller of the program as built and its [`factored`] form.
+/// The smaller of the program as built and its [`factored`] form, negations folded
+/// ([`Program::fold_negations`]).
 fn lower_best(g: &Graph, outs: &[Id]) -> Program {
     let plain = lower(g, outs).fold_negations();
     let (fg, fouts) = factored(g, outs);
@@ -1204,6 +1204,8 @@ impl Factor<'_> {
     }
 }
 
+/// The reachable part of the graph as a program, one temporary per node, the outputs
+/// assigned at the end.
 fn lower(g: &Graph, outs: &[Id]) -> Program {
     let mut live = vec![false; g.nodes.len()];
     let mut stack: Vec<Id> = outs.to_vec();

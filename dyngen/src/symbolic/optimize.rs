@@ -106,11 +106,79 @@ fn written(s: &Slot) -> Option<(u8, usize)> {
     }
 }
 
-fn reads(op: &Op) -> Vec<&Slot> {
+/// The operands an operation reads, in order.
+pub fn reads(op: &Op) -> Vec<&Slot> {
     match op {
         Op::Add(v) | Op::Mul(v) => v.iter().collect(),
         Op::Sub(a, b) => vec![a, b],
         Op::Pow(a, _) | Op::Neg(a) | Op::Assign(a) => vec![a],
+    }
+}
+
+/// Def–use chains of a program whose instructions reuse slots (as Symbolica's
+/// exports do): which instruction's result each operand reads, and who reads each
+/// result. What the rewrites that move an operand from one instruction to another
+/// (negation folding here, fused multiply–adds in `emit`) need to stay exact.
+pub struct Chains {
+    /// Readers of each instruction's result, (instruction, operand position);
+    /// `(usize::MAX, 0)` for the final value of an output.
+    pub uses: Vec<Vec<(usize, usize)>>,
+    /// For each instruction and operand, the instruction whose result it reads.
+    pub def_of: Vec<Vec<Option<usize>>>,
+    writes: std::collections::HashMap<(u8, usize), Vec<usize>>,
+}
+
+impl Chains {
+    /// The chains of `p`.
+    pub fn new(p: &Program) -> Chains {
+        let n = p.instrs.len();
+        let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+        let mut def_of = Vec::with_capacity(n);
+        let mut last: std::collections::HashMap<(u8, usize), usize> = Default::default();
+        let mut writes: std::collections::HashMap<(u8, usize), Vec<usize>> = Default::default();
+        for (j, ins) in p.instrs.iter().enumerate() {
+            let mut seen = Vec::new();
+            for (k, s) in reads(&ins.op).into_iter().enumerate() {
+                let d = written(s).and_then(|w| last.get(&w).copied());
+                if let Some(d) = d {
+                    uses[d].push((j, k));
+                }
+                seen.push(d);
+            }
+            def_of.push(seen);
+            if let Some(w) = written(&ins.out) {
+                last.insert(w, j);
+                writes.entry(w).or_default().push(j);
+            }
+        }
+        for (w, d) in &last {
+            if w.0 == 1 {
+                uses[*d].push((usize::MAX, 0));
+            }
+        }
+        Chains {
+            uses,
+            def_of,
+            writes,
+        }
+    }
+
+    /// Whether slot `s` is written strictly between instructions `from` and `to`.
+    pub fn overwritten(&self, s: &Slot, from: usize, to: usize) -> bool {
+        written(s).is_some_and(|w| {
+            self.writes
+                .get(&w)
+                .is_some_and(|at| at.iter().any(|&i| i > from && i < to))
+        })
+    }
+
+    /// The one reader of instruction `i`'s result, if it has exactly one and that is
+    /// an instruction (not the final value of an output).
+    pub fn single_reader(&self, i: usize) -> Option<(usize, usize)> {
+        match self.uses[i][..] {
+            [(j, k)] if j != usize::MAX => Some((j, k)),
+            _ => None,
+        }
     }
 }
 
@@ -128,40 +196,7 @@ impl Program {
 
     fn fold_pass(&mut self) -> bool {
         let n = self.instrs.len();
-        // Uses of each definition (usize::MAX: a final output value), and the
-        // definition each read sees.
-        let mut uses: Vec<Vec<usize>> = vec![Vec::new(); n];
-        let mut def_of: Vec<Vec<Option<usize>>> = Vec::with_capacity(n);
-        let mut last: std::collections::HashMap<(u8, usize), usize> = Default::default();
-        let mut writes: std::collections::HashMap<(u8, usize), Vec<usize>> = Default::default();
-        for (j, ins) in self.instrs.iter().enumerate() {
-            let mut seen = Vec::new();
-            for s in reads(&ins.op) {
-                let d = written(s).and_then(|k| last.get(&k).copied());
-                if let Some(d) = d {
-                    uses[d].push(j);
-                }
-                seen.push(d);
-            }
-            def_of.push(seen);
-            if let Some(k) = written(&ins.out) {
-                last.insert(k, j);
-                writes.entry(k).or_default().push(j);
-            }
-        }
-        for (k, d) in &last {
-            if k.0 == 1 {
-                uses[*d].push(usize::MAX);
-            }
-        }
-        // Whether slot `s` is written strictly between instructions `from` and `to`.
-        let overwritten = |s: &Slot, from: usize, to: usize| {
-            written(s).is_some_and(|k| {
-                writes
-                    .get(&k)
-                    .is_some_and(|w| w.iter().any(|&i| i > from && i < to))
-            })
-        };
+        let ch = Chains::new(self);
         let mut touched = vec![false; n];
         let mut removed = vec![false; n];
         let mut changed = false;
@@ -174,8 +209,8 @@ impl Program {
             }
             let t = self.instrs[j].out.clone();
             // −x absorbed by its one reader.
-            if let [k] = uses[j][..] {
-                if k != usize::MAX && !touched[k] && !overwritten(&x, j, k) {
+            if let Some((k, _)) = ch.single_reader(j) {
+                if !touched[k] && !ch.overwritten(&x, j, k) {
                     let new = match &self.instrs[k].op {
                         Op::Add(v) if v.len() == 2 && (v[0] == t) != (v[1] == t) => {
                             let u = if v[0] == t { &v[1] } else { &v[0] };
@@ -195,14 +230,14 @@ impl Program {
                 }
             }
             // −(a − b) = b − a, the difference read only here.
-            if let Some(i) = def_of[j][0] {
+            if let Some(i) = ch.def_of[j][0] {
                 if let Op::Sub(a, b) = self.instrs[i].op.clone() {
-                    let single = uses[i][..] == [j];
+                    let single = ch.single_reader(i).is_some_and(|(r, _)| r == j);
                     // a and b as they were at i: not overwritten by i itself either.
                     let out_i = written(&self.instrs[i].out);
                     let kept = |s: &Slot| written(s).is_none() || written(s) != out_i;
                     let kept = kept(&a) && kept(&b);
-                    let kept = kept && !overwritten(&a, i, j) && !overwritten(&b, i, j);
+                    let kept = kept && !ch.overwritten(&a, i, j) && !ch.overwritten(&b, i, j);
                     if single && !touched[i] && kept {
                         self.instrs[j].op = Op::Sub(b, a);
                         removed[i] = true;
