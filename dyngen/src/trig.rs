@@ -6,8 +6,12 @@
 //!
 //! sin y ≈ y + S₁y³ + … + S₆y¹³,   cos y ≈ 1 − y²/2 + C₁y⁴ + … + C₆y¹⁴,
 //!
-//! and the quadrant n mod 4 (in the two- and four-lane forms, the kernels' Horner steps
-//! are fused multiply–adds where the target has FMA). fdlibm documents an error below
+//! and the quadrant n mod 4. The two- and four-lane forms evaluate the kernels'
+//! polynomial parts by Estrin's scheme, (S₂ + S₃z) + z²(S₄ + S₅z) + z⁴S₆, instead of
+//! Horner's: a dependency chain of three steps instead of five, for parts that are at
+//! most 2 % of the result, so their rounding moves it by a few hundredths of an ulp;
+//! where the target has FMA those steps, and the first steps of the reduction, are fused
+//! multiply–adds. fdlibm documents an error below
 //! 1 ulp for both kernels; the tests compare with the platform's `sin`/`cos` over
 //! ±10⁶ rad. `std`'s `f64::sin_cos` calls `sin` and `cos` separately, reducing the
 //! argument twice.
@@ -141,36 +145,22 @@ const PAIR_LIMIT: f64 = 823_549.6;
 /// 1.5·2⁵²: x·2/π + ROUND rounds to an integer whose low bits are those of n.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
-/// (sin x_i, cos x_i) for every element: for `f64` two joints at a time in SSE2
-/// registers ([`sin_cos_pair`], ≤ 1 ulp as [`sin_cos_f64`]), any element out of its
-/// range (or a lone last one) through [`sin_cos`]; other scalars element by element
-/// with their own `sin_cos`.
-#[inline]
+/// (sin x_i, cos x_i) for every element. For `f64`, when every |x_i| < 823 549.6 (one
+/// test): four lanes at a time in AVX2 registers ([`sin_cos_quad`], built for targets
+/// with AVX2), then two in SSE2 registers ([`sin_cos_pair`]), a lone last one as a
+/// pair with itself; ≤ 1 ulp as [`sin_cos_f64`]. Otherwise (NaN, ±∞, huge angles)
+/// an out-of-line path gives the in-range elements the same bits and the others
+/// [`sin_cos`]. Other scalars element by element with their own `sin_cos`.
+#[inline(always)]
 pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> ([T; M], [T; M]) {
     let mut s = [T::zero(); M];
     let mut c = [T::zero(); M];
     if let Some(v) = (&x as &dyn Any).downcast_ref::<[f64; M]>() {
-        let mut sf = [0.0f64; M];
-        let mut cf = [0.0f64; M];
-        let mut i = 0;
-        while i < M {
-            #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
-            if i + 3 < M && v[i..i + 4].iter().all(|x| x.abs() < PAIR_LIMIT) {
-                let (s4, c4) = sin_cos_quad([v[i], v[i + 1], v[i + 2], v[i + 3]]);
-                sf[i..i + 4].copy_from_slice(&s4);
-                cf[i..i + 4].copy_from_slice(&c4);
-                i += 4;
-                continue;
-            }
-            if i + 1 < M && v[i].abs() < PAIR_LIMIT && v[i + 1].abs() < PAIR_LIMIT {
-                let ((s0, s1), (c0, c1)) = sin_cos_pair(v[i], v[i + 1]);
-                (sf[i], sf[i + 1], cf[i], cf[i + 1]) = (s0, s1, c0, c1);
-                i += 2;
-            } else {
-                (sf[i], cf[i]) = sin_cos(v[i]);
-                i += 1;
-            }
-        }
+        let (sf, cf) = if v.iter().all(|x| x.abs() < PAIR_LIMIT) {
+            in_range(v)
+        } else {
+            mixed(v)
+        };
         for k in 0..M {
             s[k] = T::from_subset(&sf[k]);
             c[k] = T::from_subset(&cf[k]);
@@ -179,6 +169,46 @@ pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> 
     }
     for k in 0..M {
         (s[k], c[k]) = sin_cos(x[k]);
+    }
+    (s, c)
+}
+
+/// [`sin_cos_all`] for `f64` with every |x_i| < [`PAIR_LIMIT`]: no tests, no calls.
+#[inline(always)]
+fn in_range<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
+    let (mut s, mut c) = ([0.0f64; M], [0.0f64; M]);
+    let mut i = 0;
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+    while i + 4 <= M {
+        let (s4, c4) = sin_cos_quad([v[i], v[i + 1], v[i + 2], v[i + 3]]);
+        s[i..i + 4].copy_from_slice(&s4);
+        c[i..i + 4].copy_from_slice(&c4);
+        i += 4;
+    }
+    while i + 2 <= M {
+        ((s[i], s[i + 1]), (c[i], c[i + 1])) = sin_cos_pair(v[i], v[i + 1]);
+        i += 2;
+    }
+    if i < M {
+        ((s[i], _), (c[i], _)) = sin_cos_pair(v[i], v[i]);
+    }
+    (s, c)
+}
+
+/// [`sin_cos_all`] for `f64` when some element is out of range or not finite: the
+/// in-range ones with the bits [`in_range`] gives them (the lanes are independent),
+/// the others through [`sin_cos`].
+#[cold]
+#[inline(never)]
+fn mixed<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
+    let (mut s, mut c) = ([0.0f64; M], [0.0f64; M]);
+    for k in 0..M {
+        (s[k], c[k]) = if v[k].abs() < PAIR_LIMIT {
+            let ((s0, _), (c0, _)) = sin_cos_pair(v[k], v[k]);
+            (s0, c0)
+        } else {
+            sin_cos(v[k])
+        };
     }
     (s, c)
 }
@@ -197,8 +227,19 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     // available; the two stores write four doubles into `out`, which holds four.
     unsafe {
         let splat = |v: f64| _mm_set1_pd(v);
+        // a·b + c and c − a·b, fused where the target has FMA.
+        #[cfg(target_feature = "fma")]
+        let (fmadd, fnmadd) = (
+            |a, b, c| _mm_fmadd_pd(a, b, c),
+            |a, b, c| _mm_fnmadd_pd(a, b, c),
+        );
+        #[cfg(not(target_feature = "fma"))]
+        let (fmadd, fnmadd) = (
+            |a, b, c| _mm_add_pd(_mm_mul_pd(a, b), c),
+            |a, b, c| _mm_sub_pd(c, _mm_mul_pd(a, b)),
+        );
         let x = _mm_set_pd(b, a);
-        let big = _mm_add_pd(_mm_mul_pd(x, splat(INVPIO2)), splat(ROUND));
+        let big = fmadd(x, splat(INVPIO2), splat(ROUND));
         let f = _mm_sub_pd(big, splat(ROUND));
         let two_diff = |p: __m128d, q: __m128d| {
             let s = _mm_sub_pd(p, q);
@@ -206,7 +247,7 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
             let e = _mm_sub_pd(_mm_sub_pd(p, _mm_sub_pd(s, bb)), _mm_add_pd(q, bb));
             (s, e)
         };
-        let t = _mm_sub_pd(x, _mm_mul_pd(f, splat(PIO2_1)));
+        let t = fnmadd(f, splat(PIO2_1), x);
         let (r2, e2) = two_diff(t, _mm_mul_pd(f, splat(PIO2_2)));
         let (r3, e3) = two_diff(r2, _mm_mul_pd(f, splat(PIO2_3)));
         let tail = _mm_sub_pd(_mm_mul_pd(f, splat(PIO2_3T)), _mm_add_pd(e2, e3));
@@ -215,21 +256,10 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
         // Kernels.
         let z = _mm_mul_pd(y0, y0);
         let v = _mm_mul_pd(z, y0);
-        let poly = |cs: &[f64]| {
-            let mut acc = splat(cs[cs.len() - 1]);
-            for &k in cs[..cs.len() - 1].iter().rev() {
-                #[cfg(target_feature = "fma")]
-                {
-                    acc = _mm_fmadd_pd(z, acc, splat(k));
-                }
-                #[cfg(not(target_feature = "fma"))]
-                {
-                    acc = _mm_add_pd(splat(k), _mm_mul_pd(z, acc));
-                }
-            }
-            acc
-        };
-        let rs = poly(&[S2, S3, S4, S5, S6]);
+        let z2 = _mm_mul_pd(z, z);
+        let z4 = _mm_mul_pd(z2, z2);
+        let lin = |a: f64, b: f64| fmadd(z, splat(b), splat(a));
+        let rs = fmadd(z4, splat(S6), fmadd(z2, lin(S4, S5), lin(S2, S3)));
         let half = splat(0.5);
         // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
         let inner = _mm_sub_pd(_mm_mul_pd(half, y1), _mm_mul_pd(v, rs));
@@ -240,7 +270,7 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
                 _mm_mul_pd(v, splat(S1)),
             ),
         );
-        let rc = _mm_mul_pd(z, poly(&[C1, C2, C3, C4, C5, C6]));
+        let pc = fmadd(z4, lin(C5, C6), fmadd(z2, lin(C3, C4), lin(C1, C2)));
         // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above 0x3fe90000,
         // else |y0|/4 with the low word cleared.
         let abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fff_ffff_ffff_ffff));
@@ -255,12 +285,12 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
             _mm_and_pd(large, splat(0.28125)),
             _mm_andnot_pd(_mm_or_pd(small, large), quarter),
         );
-        // cos = (1 − qx) − ((½z − qx) − (z·rc − y0·y1))
+        // cos = (1 − qx) − ((½z − qx) − (z²·pc − y0·y1))
         let cs = _mm_sub_pd(
             _mm_sub_pd(splat(1.0), qx),
             _mm_sub_pd(
                 _mm_sub_pd(_mm_mul_pd(half, z), qx),
-                _mm_sub_pd(_mm_mul_pd(z, rc), _mm_mul_pd(y0, y1)),
+                _mm_sub_pd(_mm_mul_pd(z2, pc), _mm_mul_pd(y0, y1)),
             ),
         );
         // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits 1 of
@@ -296,8 +326,19 @@ pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     // stores move four doubles from `x` and into `so`, `co`, which hold four each.
     unsafe {
         let splat = |v: f64| _mm256_set1_pd(v);
+        // a·b + c and c − a·b, fused where the target has FMA.
+        #[cfg(target_feature = "fma")]
+        let (fmadd, fnmadd) = (
+            |a, b, c| _mm256_fmadd_pd(a, b, c),
+            |a, b, c| _mm256_fnmadd_pd(a, b, c),
+        );
+        #[cfg(not(target_feature = "fma"))]
+        let (fmadd, fnmadd) = (
+            |a, b, c| _mm256_add_pd(_mm256_mul_pd(a, b), c),
+            |a, b, c| _mm256_sub_pd(c, _mm256_mul_pd(a, b)),
+        );
         let x = _mm256_loadu_pd(x.as_ptr());
-        let big = _mm256_add_pd(_mm256_mul_pd(x, splat(INVPIO2)), splat(ROUND));
+        let big = fmadd(x, splat(INVPIO2), splat(ROUND));
         let f = _mm256_sub_pd(big, splat(ROUND));
         let two_diff = |p: __m256d, q: __m256d| {
             let s = _mm256_sub_pd(p, q);
@@ -305,7 +346,7 @@ pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
             let e = _mm256_sub_pd(_mm256_sub_pd(p, _mm256_sub_pd(s, bb)), _mm256_add_pd(q, bb));
             (s, e)
         };
-        let t = _mm256_sub_pd(x, _mm256_mul_pd(f, splat(PIO2_1)));
+        let t = fnmadd(f, splat(PIO2_1), x);
         let (r2, e2) = two_diff(t, _mm256_mul_pd(f, splat(PIO2_2)));
         let (r3, e3) = two_diff(r2, _mm256_mul_pd(f, splat(PIO2_3)));
         let tail = _mm256_sub_pd(_mm256_mul_pd(f, splat(PIO2_3T)), _mm256_add_pd(e2, e3));
@@ -314,21 +355,10 @@ pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         // Kernels.
         let z = _mm256_mul_pd(y0, y0);
         let v = _mm256_mul_pd(z, y0);
-        let poly = |cs: &[f64]| {
-            let mut acc = splat(cs[cs.len() - 1]);
-            for &k in cs[..cs.len() - 1].iter().rev() {
-                #[cfg(target_feature = "fma")]
-                {
-                    acc = _mm256_fmadd_pd(z, acc, splat(k));
-                }
-                #[cfg(not(target_feature = "fma"))]
-                {
-                    acc = _mm256_add_pd(splat(k), _mm256_mul_pd(z, acc));
-                }
-            }
-            acc
-        };
-        let rs = poly(&[S2, S3, S4, S5, S6]);
+        let z2 = _mm256_mul_pd(z, z);
+        let z4 = _mm256_mul_pd(z2, z2);
+        let lin = |a: f64, b: f64| fmadd(z, splat(b), splat(a));
+        let rs = fmadd(z4, splat(S6), fmadd(z2, lin(S4, S5), lin(S2, S3)));
         let half = splat(0.5);
         // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
         let inner = _mm256_sub_pd(_mm256_mul_pd(half, y1), _mm256_mul_pd(v, rs));
@@ -339,7 +369,7 @@ pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
                 _mm256_mul_pd(v, splat(S1)),
             ),
         );
-        let rc = _mm256_mul_pd(z, poly(&[C1, C2, C3, C4, C5, C6]));
+        let pc = fmadd(z4, lin(C5, C6), fmadd(z2, lin(C3, C4), lin(C1, C2)));
         // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above 0x3fe90000,
         // else |y0|/4 with the low word cleared.
         let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fff_ffff_ffff_ffff));
@@ -354,12 +384,12 @@ pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
             _mm256_and_pd(large, splat(0.28125)),
             _mm256_andnot_pd(_mm256_or_pd(small, large), quarter),
         );
-        // cos = (1 − qx) − ((½z − qx) − (z·rc − y0·y1))
+        // cos = (1 − qx) − ((½z − qx) − (z²·pc − y0·y1))
         let cs = _mm256_sub_pd(
             _mm256_sub_pd(splat(1.0), qx),
             _mm256_sub_pd(
                 _mm256_sub_pd(_mm256_mul_pd(half, z), qx),
-                _mm256_sub_pd(_mm256_mul_pd(z, rc), _mm256_mul_pd(y0, y1)),
+                _mm256_sub_pd(_mm256_mul_pd(z2, pc), _mm256_mul_pd(y0, y1)),
             ),
         );
         // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits 1 of
@@ -525,8 +555,8 @@ mod tests {
         assert_eq!((s[2], c[2]), 3.0f32.sin_cos());
     }
 
-    /// Odd and even lengths; one element out of range or NaN anywhere leaves the
-    /// others within 1 ulp (its group falls back to pairs or the scalar path).
+    /// Odd and even lengths (a lone last angle paired with itself); one element out
+    /// of range or NaN anywhere leaves the others' bits as they were.
     #[test]
     fn all_at_once_any_length_beside_fallbacks() {
         let mut rng = Rng(0x0bad_5eed_1234_5678);
@@ -548,7 +578,10 @@ mod tests {
                 y[at] = bad;
                 let (s, c) = sin_cos_all(y);
                 for i in (0..7).filter(|i| *i != at) {
-                    assert!(ulps(s[i], s7[i]) <= 1 && ulps(c[i], c7[i]) <= 1);
+                    assert_eq!(
+                        (s[i].to_bits(), c[i].to_bits()),
+                        (s7[i].to_bits(), c7[i].to_bits())
+                    );
                     assert!(ulps(s[i], y[i].sin()) <= 1 && ulps(c[i], y[i].cos()) <= 1);
                 }
                 let (ws, wc) = sin_cos(bad);
