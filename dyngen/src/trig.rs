@@ -590,6 +590,37 @@ mod tests {
         }
     }
 
+    /// Every length from 1 to 9 (four-lane groups, pairs, a lone last angle): each
+    /// element gets the bits it gets alone, within 1 ulp of the platform.
+    #[test]
+    fn all_at_once_every_length_same_bits_as_alone() {
+        fn check<const M: usize>(x: &[f64; 9]) {
+            let v: [f64; M] = core::array::from_fn(|k| x[k]);
+            let (s, c) = sin_cos_all(v);
+            for k in 0..M {
+                let (s1, c1) = sin_cos_all([v[k]]);
+                assert_eq!(
+                    (s[k].to_bits(), c[k].to_bits()),
+                    (s1[0].to_bits(), c1[0].to_bits())
+                );
+                assert!(ulps(s[k], v[k].sin()) <= 1 && ulps(c[k], v[k].cos()) <= 1);
+            }
+        }
+        let mut rng = Rng(0x5eed_0f_a11_1e47);
+        for _ in 0..2_000 {
+            let x: [f64; 9] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * 20.0);
+            check::<1>(&x);
+            check::<2>(&x);
+            check::<3>(&x);
+            check::<4>(&x);
+            check::<5>(&x);
+            check::<6>(&x);
+            check::<7>(&x);
+            check::<8>(&x);
+            check::<9>(&x);
+        }
+    }
+
     /// Four lanes give what two pairs give, bit for bit.
     #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
     #[test]
