@@ -151,6 +151,9 @@ const ROUND: f64 = 6_755_399_441_055_744.0;
 /// pair with itself; ≤ 1 ulp as [`sin_cos_f64`]. Otherwise (NaN, ±∞, huge angles)
 /// an out-of-line path gives the in-range elements the same bits and the others
 /// [`sin_cos`]. Other scalars element by element with their own `sin_cos`.
+// Always inlined: out of line (as LLVM chose for the portable build), its arguments
+// and results went through the stack in mismatched widths, and the Stanford arm's g
+// took 55 ns instead of 35 (measured with the bench binaries run in turn).
 #[inline(always)]
 pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> ([T; M], [T; M]) {
     let mut s = [T::zero(); M];
