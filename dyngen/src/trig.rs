@@ -609,7 +609,7 @@ mod tests {
                 assert!(ulps(s[k], v[k].sin()) <= 1 && ulps(c[k], v[k].cos()) <= 1);
             }
         }
-        let mut rng = Rng(0x5eed_0f_a11_1e47);
+        let mut rng = Rng(0x0005_eed0_fa11_1e47);
         for _ in 0..2_000 {
             let x: [f64; 9] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * 20.0);
             check::<1>(&x);
