@@ -1625,11 +1625,9 @@ fn fused_products(prog: &Program) -> Fusion {
         let Some((j, k)) = ch.single_reader(i) else {
             continue;
         };
-        // A factor in an output slot is left unfused, as before the chains were
-        // shared: they would allow it where the slot is not rewritten in between (a
-        // few more fusions in the 3R and cylindrical arms' Symbolica programs), a
-        // change of the emitted code kept for a change of its own.
-        let moved = |s: &Slot| matches!(s, Slot::Out(_)) || ch.overwritten(s, i, j);
+        // The factors move from instruction i to j: none may be rewritten in between
+        // (output slots included; Symbolica's programs reuse them too).
+        let moved = |s: &Slot| ch.overwritten(s, i, j);
         if v.len() != 2 || v.iter().any(moved) {
             continue;
         }
