@@ -133,7 +133,10 @@ where
         .name("dyngen-symbolica".into())
         .stack_size(256 << 20)
         .spawn(move || {
-            let _ = tx.send(work());
+            // The limit counts from here: the work gets all of it, however long the
+            // thread took to start.
+            let _ = tx.send(None);
+            let _ = tx.send(Some(work()));
         }) {
         Ok(h) => h,
         Err(e) => {
@@ -141,7 +144,10 @@ where
             return Err(SessionError::Spawn(e));
         }
     };
+    // The worker's start (`None`), then its result; both missing if it died.
+    let started = rx.recv().is_ok();
     let received = match limit {
+        Some(_) if !started => None,
         Some(limit) => match rx.recv_timeout(limit) {
             Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
                 // Hand the lock to a watcher that releases it once the worker is gone.
@@ -158,9 +164,9 @@ where
                 }
                 return Err(SessionError::OutOfTime(limit));
             }
-            other => other.ok(),
+            other => other.ok().flatten(),
         },
-        None => rx.recv().ok(),
+        None => rx.recv().ok().flatten(),
     };
     // The worker has sent its result (or died); wait until the thread has ended.
     let joined = handle.join();
