@@ -212,6 +212,18 @@ impl Planar2R {
     ];
     /// Number of `sin_cos` evaluations (one per revolute joint).
     pub const SIN_COS_CALLS: usize = 2usize;
+    /// The functions with a copy compiled for AVX2 and FMA, taken for `f64` at
+    /// run time where the build's target lacks them and the CPU has them
+    /// (`dyngen::cpu`): those that compute sines and cosines of several joints
+    /// or have enough multiply–adds to repay the call.
+    pub const CPU_DISPATCHED: [&'static str; 6usize] = [
+        "gravity",
+        "nonlinear_effects",
+        "inverse_dynamics",
+        "potential_energy",
+        "regressor",
+        "forward_dynamics",
+    ];
     /// M(q) entry by entry (row-major), in the a_k and sin/cos of the joint angles
     /// (angle sums folded where that is shorter: `cos(q1+q2)`).
     pub const MASS_MATRIX_FORMULAS: [&'static str; 4usize] = [
@@ -317,6 +329,18 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 2usize> {
+        Self::__mass_matrix(::dyngen::cpu::Baseline, q, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __mass_matrix<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 2usize> {
         let (s2, c2) = ::dyngen::trig::sin_cos(q.data.0[0][1]);
         let [a1, a2, a3, _, _] = a.data.0[0];
         let (mut w0, mut w1, mut w2): (T, T, T);
@@ -340,6 +364,19 @@ impl Planar2R {
 */
     #[inline]
     pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 2usize> {
+        Self::__coriolis_matrix(::dyngen::cpu::Baseline, q, qd, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __coriolis_matrix<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
@@ -371,6 +408,19 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        Self::__coriolis_vector(::dyngen::cpu::Baseline, q, qd, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __coriolis_vector<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
         let (s2, c2) = ::dyngen::trig::sin_cos(q.data.0[0][1]);
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, _, _] = a.data.0[0];
@@ -391,7 +441,7 @@ impl Planar2R {
         w3 = qd1 + qd2;
         w4 = w3 * w3;
         w5 = w4 * a2;
-        w7 = ::dyngen::fma::neg_mul_add(s2, w5, w2);
+        w7 = cpu.neg_mul_add(s2, w5, w2);
         o[0] = w7;
         o[1] = w2;
         ::dyngen::nalgebra::SVector::from_array_storage(
@@ -408,10 +458,52 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
-            q.data.0[0][0],
-            q.data.0[0][1],
-        ]);
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+            use ::core::any::Any;
+            if let (Some(q), Some(a)) = (
+                (q as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (a as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
+            ) {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn fused(
+                    cpu: ::dyngen::cpu::AvxFma,
+                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+                ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
+                    Planar2R::__gravity(cpu, q, a)
+                }
+                let mut out: Option<::dyngen::nalgebra::SVector<T, 2usize>> = None;
+                if let Some(slot) = (&mut out as &mut dyn Any)
+                    .downcast_mut::<Option<::dyngen::nalgebra::SVector<f64, 2usize>>>()
+                {
+                    *slot = Some(unsafe { fused(cpu, q, a) });
+                }
+                if let Some(r) = out {
+                    return r;
+                }
+            }
+        }
+        Self::__gravity(::dyngen::cpu::Baseline, q, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __gravity<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        let ([s1, s2], [c1, c2]) = cpu.sin_cos_all([q.data.0[0][0], q.data.0[0][1]]);
         let [_, _, _, a4, a5] = a.data.0[0];
         let (mut w0, mut w1, mut w2, mut w3): (T, T, T, T);
         let mut o = [T::zero(); 2usize];
@@ -419,23 +511,68 @@ impl Planar2R {
         o[1] = c1 * c2;
         o[0] = o[1] - o[0];
         o[1] = a5 * o[0];
-        o[0] = ::dyngen::fma::mul_add(c1, a4, o[1]);
+        o[0] = cpu.mul_add(c1, a4, o[1]);
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
     }
-    /// The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0
-    /// less friction; the bias term of computed-torque control), in one program.
+    ///The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0 less friction; the bias term of computed-torque control), in one program.
     #[inline]
     pub fn nonlinear_effects<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
-            q.data.0[0][0],
-            q.data.0[0][1],
-        ]);
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+            use ::core::any::Any;
+            if let (Some(q), Some(qd), Some(a)) = (
+                (q as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (qd as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (a as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
+            ) {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn fused(
+                    cpu: ::dyngen::cpu::AvxFma,
+                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+                ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
+                    Planar2R::__nonlinear_effects(cpu, q, qd, a)
+                }
+                let mut out: Option<::dyngen::nalgebra::SVector<T, 2usize>> = None;
+                if let Some(slot) = (&mut out as &mut dyn Any)
+                    .downcast_mut::<Option<::dyngen::nalgebra::SVector<f64, 2usize>>>()
+                {
+                    *slot = Some(unsafe { fused(cpu, q, qd, a) });
+                }
+                if let Some(r) = out {
+                    return r;
+                }
+            }
+        }
+        Self::__nonlinear_effects(::dyngen::cpu::Baseline, q, qd, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __nonlinear_effects<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        let ([s1, s2], [c1, c2]) = cpu.sin_cos_all([q.data.0[0][0], q.data.0[0][1]]);
         let [qd1, qd2] = qd.data.0[0];
         let [_, a2, _, a4, a5] = a.data.0[0];
         let (
@@ -456,22 +593,22 @@ impl Planar2R {
             mut w14,
         ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
         let mut o = [T::zero(); 2usize];
-        w3 = ::dyngen::fma::mul_sub(c1, c2, s1 * s2);
+        w3 = cpu.mul_sub(c1, c2, s1 * s2);
         w5 = qd1 * qd1;
         w6 = w5 * s2;
-        w8 = ::dyngen::fma::mul_add(w6, a2, w3 * a5);
-        w9 = ::dyngen::fma::mul_add(c1, a4, w8);
+        w8 = cpu.mul_add(w6, a2, w3 * a5);
+        w9 = cpu.mul_add(c1, a4, w8);
         w10 = qd1 + qd2;
         w11 = w10 * w10;
         w12 = w11 * a2;
-        w14 = ::dyngen::fma::neg_mul_add(s2, w12, w9);
+        w14 = cpu.neg_mul_add(s2, w12, w9);
         o[0] = w14;
         o[1] = w8;
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
     }
-    /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
+    ///τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
     #[inline]
     pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
@@ -479,10 +616,60 @@ impl Planar2R {
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
-            q.data.0[0][0],
-            q.data.0[0][1],
-        ]);
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+            use ::core::any::Any;
+            if let (Some(q), Some(qd), Some(qdd), Some(a)) = (
+                (q as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (qd as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (qdd as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (a as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
+            ) {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn fused(
+                    cpu: ::dyngen::cpu::AvxFma,
+                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    qdd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+                ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
+                    Planar2R::__inverse_dynamics(cpu, q, qd, qdd, a)
+                }
+                let mut out: Option<::dyngen::nalgebra::SVector<T, 2usize>> = None;
+                if let Some(slot) = (&mut out as &mut dyn Any)
+                    .downcast_mut::<Option<::dyngen::nalgebra::SVector<f64, 2usize>>>()
+                {
+                    *slot = Some(unsafe { fused(cpu, q, qd, qdd, a) });
+                }
+                if let Some(r) = out {
+                    return r;
+                }
+            }
+        }
+        Self::__inverse_dynamics(::dyngen::cpu::Baseline, q, qd, qdd, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __inverse_dynamics<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+        let ([s1, s2], [c1, c2]) = cpu.sin_cos_all([q.data.0[0][0], q.data.0[0][1]]);
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
         let [a1, a2, a3, a4, a5] = a.data.0[0];
@@ -543,19 +730,19 @@ impl Planar2R {
         );
         let mut o = [T::zero(); 2usize];
         w0 = a1 - a3;
-        w3 = ::dyngen::fma::mul_add(c1, a4, qdd1 * w0);
+        w3 = cpu.mul_add(c1, a4, qdd1 * w0);
         w4 = qdd1 + qdd2;
-        w8 = ::dyngen::fma::mul_sub(c1, c2, s1 * s2);
-        w10 = ::dyngen::fma::mul_add(w8, a5, w4 * a3);
+        w8 = cpu.mul_sub(c1, c2, s1 * s2);
+        w10 = cpu.mul_add(w8, a5, w4 * a3);
         w11 = qd1 * qd1;
-        w14 = ::dyngen::fma::mul_add(qdd1, c2, w11 * s2);
-        w16 = ::dyngen::fma::mul_add(w14, a2, w10);
+        w14 = cpu.mul_add(qdd1, c2, w11 * s2);
+        w16 = cpu.mul_add(w14, a2, w10);
         w17 = w3 + w16;
         w18 = w4 * a2;
         w20 = qd1 + qd2;
         w21 = w20 * w20;
         w22 = w21 * a2;
-        w24 = ::dyngen::fma::mul_sub(c2, w18, s2 * w22);
+        w24 = cpu.mul_sub(c2, w18, s2 * w22);
         w25 = w17 + w24;
         o[0] = w25;
         o[1] = w16;
@@ -598,9 +785,22 @@ impl Planar2R {
             ::dyngen::nalgebra::ArrayStorage([[T::zero(), T::zero()]]),
         )
     }
-    /// Kinetic energy T = ½ q̇ᵀ M(q) q̇.
+    ///Kinetic energy T = ½ q̇ᵀ M(q) q̇.
     #[inline]
     pub fn kinetic_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> T {
+        Self::__kinetic_energy(::dyngen::cpu::Baseline, q, qd, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __kinetic_energy<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
@@ -628,16 +828,58 @@ impl Planar2R {
         w7 = w5 + w6;
         a3 * w2 + a1 * ::dyngen::nalgebra::convert::<f64, T>(0.5) * w3 + a2 * w7
     }
-    /// Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.
+    ///Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.
     #[inline]
     pub fn potential_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> T {
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
-            q.data.0[0][0],
-            q.data.0[0][1],
-        ]);
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+            use ::core::any::Any;
+            if let (Some(q), Some(a)) = (
+                (q as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (a as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
+            ) {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn fused(
+                    cpu: ::dyngen::cpu::AvxFma,
+                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+                ) -> f64 {
+                    Planar2R::__potential_energy(cpu, q, a)
+                }
+                let mut out: Option<T> = None;
+                if let Some(slot) = (&mut out as &mut dyn Any)
+                    .downcast_mut::<Option<f64>>()
+                {
+                    *slot = Some(unsafe { fused(cpu, q, a) });
+                }
+                if let Some(r) = out {
+                    return r;
+                }
+            }
+        }
+        Self::__potential_energy(::dyngen::cpu::Baseline, q, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __potential_energy<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> T {
+        let ([s1, s2], [c1, c2]) = cpu.sin_cos_all([q.data.0[0][0], q.data.0[0][1]]);
         let [_, _, _, a4, a5] = a.data.0[0];
         let (mut w0, mut w1, mut w2): (T, T, T);
         w0 = s2 * c1;
@@ -645,17 +887,65 @@ impl Planar2R {
         w2 = w0 + w1;
         a5 * w2 + a4 * s1
     }
-    /// The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.
+    ///The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.
     #[inline]
     pub fn regressor<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 5usize> {
-        let ([s1, s2], [c1, c2]) = ::dyngen::trig::sin_cos_all([
-            q.data.0[0][0],
-            q.data.0[0][1],
-        ]);
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+            use ::core::any::Any;
+            if let (Some(q), Some(qd), Some(qdd)) = (
+                (q as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (qd as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (qdd as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+            ) {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn fused(
+                    cpu: ::dyngen::cpu::AvxFma,
+                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    qdd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                ) -> ::dyngen::nalgebra::SMatrix<f64, 2usize, 5usize> {
+                    Planar2R::__regressor(cpu, q, qd, qdd)
+                }
+                let mut out: Option<::dyngen::nalgebra::SMatrix<T, 2usize, 5usize>> = None;
+                if let Some(slot) = (&mut out as &mut dyn Any)
+                    .downcast_mut::<
+                        Option<::dyngen::nalgebra::SMatrix<f64, 2usize, 5usize>>,
+                    >()
+                {
+                    *slot = Some(unsafe { fused(cpu, q, qd, qdd) });
+                }
+                if let Some(r) = out {
+                    return r;
+                }
+            }
+        }
+        Self::__regressor(::dyngen::cpu::Baseline, q, qd, qdd)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __regressor<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
+    ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 5usize> {
+        let ([s1, s2], [c1, c2]) = cpu.sin_cos_all([q.data.0[0][0], q.data.0[0][1]]);
         let [qd1, qd2] = qd.data.0[0];
         let [qdd1, qdd2] = qdd.data.0[0];
         let (
@@ -677,14 +967,14 @@ impl Planar2R {
         ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
         let mut o = [T::zero(); 10usize];
         w0 = qd1 * qd1;
-        w3 = ::dyngen::fma::mul_add(qdd1, c2, w0 * s2);
+        w3 = cpu.mul_add(qdd1, c2, w0 * s2);
         w4 = qdd1 + qdd2;
         w6 = qd1 + qd2;
         w7 = w6 * w6;
-        w9 = ::dyngen::fma::mul_sub(c2, w4, s2 * w7);
+        w9 = cpu.mul_sub(c2, w4, s2 * w7);
         w10 = w3 + w9;
         w11 = w4 - qdd1;
-        w14 = ::dyngen::fma::mul_sub(c1, c2, s1 * s2);
+        w14 = cpu.mul_sub(c1, c2, s1 * s2);
         o[0] = qdd1;
         o[1] = w10;
         o[2] = w11;
@@ -705,8 +995,7 @@ impl Planar2R {
             ]),
         )
     }
-    /// Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free
-    /// LDLᵀ solve; an error when M is not positive definite for these numbers.
+    ///Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free LDLᵀ solve; an error when M is not positive definite for these numbers.
     #[inline]
     pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
@@ -717,9 +1006,80 @@ impl Planar2R {
         ::dyngen::nalgebra::SVector<T, 2usize>,
         ::dyngen::NotPositiveDefinite,
     > {
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+            use ::core::any::Any;
+            if let (Some(q), Some(qd), Some(tau), Some(a)) = (
+                (q as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (qd as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (tau as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
+                (a as &dyn Any)
+                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
+            ) {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn fused(
+                    cpu: ::dyngen::cpu::AvxFma,
+                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    tau: &::dyngen::nalgebra::SVector<f64, 2usize>,
+                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
+                ) -> ::core::result::Result<
+                    ::dyngen::nalgebra::SVector<f64, 2usize>,
+                    ::dyngen::NotPositiveDefinite,
+                > {
+                    Planar2R::__forward_dynamics(cpu, q, qd, tau, a)
+                }
+                let mut out: Option<
+                    ::core::result::Result<
+                        ::dyngen::nalgebra::SVector<T, 2usize>,
+                        ::dyngen::NotPositiveDefinite,
+                    >,
+                > = None;
+                if let Some(slot) = (&mut out as &mut dyn Any)
+                    .downcast_mut::<
+                        Option<
+                            ::core::result::Result<
+                                ::dyngen::nalgebra::SVector<f64, 2usize>,
+                                ::dyngen::NotPositiveDefinite,
+                            >,
+                        >,
+                    >()
+                {
+                    *slot = Some(unsafe { fused(cpu, q, qd, tau, a) });
+                }
+                if let Some(r) = out {
+                    return r;
+                }
+            }
+        }
+        Self::__forward_dynamics(::dyngen::cpu::Baseline, q, qd, tau, a)
+    }
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn __forward_dynamics<
+        T: ::dyngen::nalgebra::RealField + Copy + 'static,
+        C: ::dyngen::cpu::Cpu,
+    >(
+        cpu: C,
+        q: &::dyngen::nalgebra::SVector<T, 2usize>,
+        qd: &::dyngen::nalgebra::SVector<T, 2usize>,
+        tau: &::dyngen::nalgebra::SVector<T, 2usize>,
+        a: &::dyngen::nalgebra::SVector<T, 5usize>,
+    ) -> ::core::result::Result<
+        ::dyngen::nalgebra::SVector<T, 2usize>,
+        ::dyngen::NotPositiveDefinite,
+    > {
         let zero = ::dyngen::nalgebra::SVector::<T, 2usize>::zeros();
-        let rhs = tau - Planar2R::inverse_dynamics(q, qd, &zero, a);
-        let m = Planar2R::mass_matrix(q, a);
+        let rhs = tau - Planar2R::__inverse_dynamics(cpu, q, qd, &zero, a);
+        let m = Planar2R::__mass_matrix(cpu, q, a);
         {
             let ldlt_d0 = m[(0, 0)];
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -733,7 +1093,7 @@ impl Planar2R {
             let ldlt_inv0 = T::one() / ldlt_d0;
             let ldlt_l1_0 = (m[(0, 1)]) * ldlt_inv0;
             let ldlt_w1_0 = ldlt_l1_0 * ldlt_d0;
-            let ldlt_d1 = ::dyngen::fma::neg_mul_add(ldlt_l1_0, ldlt_w1_0, m[(1, 1)]);
+            let ldlt_d1 = cpu.neg_mul_add(ldlt_l1_0, ldlt_w1_0, m[(1, 1)]);
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
             if !(ldlt_d1 > T::zero()) {
                 return Err(::dyngen::NotPositiveDefinite {
@@ -744,13 +1104,9 @@ impl Planar2R {
             }
             let ldlt_inv1 = T::one() / ldlt_d1;
             let ldlt_y0 = rhs[0];
-            let ldlt_y1 = ::dyngen::fma::neg_mul_add(ldlt_l1_0, ldlt_y0, rhs[1]);
+            let ldlt_y1 = cpu.neg_mul_add(ldlt_l1_0, ldlt_y0, rhs[1]);
             let ldlt_x1 = ldlt_y1 * ldlt_inv1;
-            let ldlt_x0 = ::dyngen::fma::neg_mul_add(
-                ldlt_l1_0,
-                ldlt_x1,
-                ldlt_y0 * ldlt_inv0,
-            );
+            let ldlt_x0 = cpu.neg_mul_add(ldlt_l1_0, ldlt_x1, ldlt_y0 * ldlt_inv0);
             Ok(
                 ::dyngen::nalgebra::SVector::from_array_storage(
                     ::dyngen::nalgebra::ArrayStorage([[ldlt_x0, ldlt_x1]]),

@@ -449,7 +449,10 @@ fn operation_counts_match_the_emitted_code() {
                 panic!("emitted")
             };
             let e: Vec<usize> = emitted.elems.iter().map(int).collect();
-            let body = bodies.get(&name).unwrap_or_else(|| panic!("no fn {name}"));
+            // The body proper is `__name` (`name` picks the instruction set and calls it).
+            let body = bodies
+                .get(&format!("__{name}"))
+                .unwrap_or_else(|| panic!("no fn __{name}"));
             let (mut mul, mut add) = (0, 0);
             count_ops(quote::quote!(#body), &mut mul, &mut add);
             assert_eq!(

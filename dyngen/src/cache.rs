@@ -56,6 +56,7 @@ const NOT_IN_KEY: &[&str] = &[
     "DYNGEN_UI",
     "DYNGEN_FUZZ_SEED",
     "DYNGEN_FUZZ_CASES",
+    "DYNGEN_CPU",
 ];
 
 /// FNV-1a, 64 bits: file names and checksums (stable across Rust versions, unlike

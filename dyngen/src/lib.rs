@@ -26,6 +26,7 @@ pub extern crate alloc;
 
 #[cfg(feature = "parser")]
 pub mod cache;
+pub mod cpu;
 pub mod dynamics;
 pub mod fma;
 pub mod linalg;

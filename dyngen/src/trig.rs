@@ -146,23 +146,49 @@ const PAIR_LIMIT: f64 = 823_549.6;
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
 /// (sin x_i, cos x_i) for every element. For `f64`, when every |x_i| < 823 549.6 (one
-/// test): four lanes at a time in AVX2 registers ([`sin_cos_quad`], built for targets
-/// with AVX2), then two in SSE2 registers ([`sin_cos_pair`]), a lone last one as a
-/// pair with itself; ≤ 1 ulp as [`sin_cos_f64`]. Otherwise (NaN, ±∞, huge angles)
-/// an out-of-line path gives the in-range elements the same bits and the others
-/// [`sin_cos`]. Other scalars element by element with their own `sin_cos`.
+/// test): four lanes at a time in AVX2 registers (built for targets with AVX2), then
+/// two in SSE2 registers ([`sin_cos_pair`]), a lone last one as a pair with itself;
+/// ≤ 1 ulp as [`sin_cos_f64`]. Otherwise (NaN, ±∞, huge angles) an out-of-line path
+/// gives the in-range elements the same bits and the others [`sin_cos`]. Other scalars
+/// element by element with their own `sin_cos`. The instruction set is the build's;
+/// [`crate::cpu::AvxFma`] runs the same steps with AVX2 and FMA chosen at run time.
 // Always inlined: out of line (as LLVM chose for the portable build), its arguments
 // and results went through the stack in mismatched widths, and the Stanford arm's g
 // took 55 ns instead of 35 (measured with the bench binaries run in turn).
 #[inline(always)]
 pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> ([T; M], [T; M]) {
+    // SAFETY: the four-lane and fused forms are chosen only where the build's target
+    // has AVX2 and FMA.
+    unsafe { all_with::<T, M, BUILD_QUAD, BUILD_FUSED>(x) }
+}
+
+/// Whether the build's target has AVX2 (four lanes) and FMA (fused steps).
+const BUILD_QUAD: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx2"));
+const BUILD_FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+
+/// [`sin_cos_all`] with four lanes where `QUAD`, fused multiply–adds where `FUSED`.
+///
+/// # Safety
+/// With `QUAD` the CPU must have AVX2, with `FUSED` FMA.
+#[inline(always)]
+pub(crate) unsafe fn all_with<
+    T: RealField + Copy + 'static,
+    const M: usize,
+    const QUAD: bool,
+    const FUSED: bool,
+>(
+    x: [T; M],
+) -> ([T; M], [T; M]) {
     let mut s = [T::zero(); M];
     let mut c = [T::zero(); M];
     if let Some(v) = (&x as &dyn Any).downcast_ref::<[f64; M]>() {
-        let (sf, cf) = if v.iter().all(|x| x.abs() < PAIR_LIMIT) {
-            in_range(v)
-        } else {
-            mixed(v)
+        // SAFETY: the caller's promise.
+        let (sf, cf) = unsafe {
+            if v.iter().all(|x| x.abs() < PAIR_LIMIT) {
+                in_range::<M, QUAD, FUSED>(v)
+            } else {
+                mixed::<M, QUAD, FUSED>(v)
+            }
         };
         for k in 0..M {
             s[k] = T::from_subset(&sf[k]);
@@ -176,39 +202,65 @@ pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> 
     (s, c)
 }
 
-/// [`sin_cos_all`] for `f64` with every |x_i| < [`PAIR_LIMIT`]: no tests, no calls.
+/// [`all_with`] for `f64` with every |x_i| < [`PAIR_LIMIT`]: no tests, no calls.
+///
+/// # Safety
+/// As [`all_with`].
 #[inline(always)]
-fn in_range<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
+unsafe fn in_range<const M: usize, const QUAD: bool, const FUSED: bool>(
+    v: &[f64; M],
+) -> ([f64; M], [f64; M]) {
     let (mut s, mut c) = ([0.0f64; M], [0.0f64; M]);
     let mut i = 0;
-    #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
-    while i + 4 <= M {
-        let (s4, c4) = sin_cos_quad([v[i], v[i + 1], v[i + 2], v[i + 3]]);
-        s[i..i + 4].copy_from_slice(&s4);
-        c[i..i + 4].copy_from_slice(&c4);
-        i += 4;
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE2 is part of the x86_64 baseline; AVX2 and FMA as the caller promises.
+    unsafe {
+        use simd::{kernel, Lanes, Pair, Quad};
+        if QUAD {
+            while i + 4 <= M {
+                let x = [v[i], v[i + 1], v[i + 2], v[i + 3]];
+                let (s4, c4) = kernel::<Quad, FUSED>(Quad::load(x));
+                s[i..i + 4].copy_from_slice(&s4.store());
+                c[i..i + 4].copy_from_slice(&c4.store());
+                i += 4;
+            }
+        }
+        while i + 2 <= M {
+            let (s2, c2) = kernel::<Pair, FUSED>(Pair::load([v[i], v[i + 1]]));
+            let (s2, c2) = (s2.store(), c2.store());
+            (s[i], s[i + 1], c[i], c[i + 1]) = (s2[0], s2[1], c2[0], c2[1]);
+            i += 2;
+        }
+        if i < M {
+            let (s2, c2) = kernel::<Pair, FUSED>(Pair::load([v[i], v[i]]));
+            (s[i], c[i]) = (s2.store()[0], c2.store()[0]);
+        }
     }
-    while i + 2 <= M {
-        ((s[i], s[i + 1]), (c[i], c[i + 1])) = sin_cos_pair(v[i], v[i + 1]);
-        i += 2;
-    }
-    if i < M {
-        ((s[i], _), (c[i], _)) = sin_cos_pair(v[i], v[i]);
+    #[cfg(not(target_arch = "x86_64"))]
+    while i < M {
+        (s[i], c[i]) = sin_cos(v[i]);
+        i += 1;
     }
     (s, c)
 }
 
-/// [`sin_cos_all`] for `f64` when some element is out of range or not finite: the
+/// [`all_with`] for `f64` when some element is out of range or not finite: the
 /// in-range ones with the bits [`in_range`] gives them (the lanes are independent),
 /// the others through [`sin_cos`].
+///
+/// # Safety
+/// As [`all_with`].
 #[cold]
 #[inline(never)]
-fn mixed<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
+unsafe fn mixed<const M: usize, const QUAD: bool, const FUSED: bool>(
+    v: &[f64; M],
+) -> ([f64; M], [f64; M]) {
     let (mut s, mut c) = ([0.0f64; M], [0.0f64; M]);
     for k in 0..M {
         (s[k], c[k]) = if v[k].abs() < PAIR_LIMIT {
-            let ((s0, _), (c0, _)) = sin_cos_pair(v[k], v[k]);
-            (s0, c0)
+            // SAFETY: the caller's promise.
+            let (s1, c1) = unsafe { in_range::<1, QUAD, FUSED>(&[v[k]]) };
+            (s1[0], c1[0])
         } else {
             sin_cos(v[k])
         };
@@ -217,105 +269,17 @@ fn mixed<const M: usize>(v: &[f64; M]) -> ([f64; M], [f64; M]) {
 }
 
 /// ((sin a, sin b), (cos a, cos b)) for |a|, |b| < 823 549.6, both lanes at once, with
-/// the mathematics of [`sin_cos_f64`] and no branches: the quadrant n by rounding
-/// x·2/π; x − n·π/2 in double-double from fdlibm's four parts of π/2 (151 bits), the
-/// two subtractions after the exact first one with their exact errors (two-sum);
-/// fdlibm's kernels, its case split of the cosine written as a selection; the
-/// quadrant's swap and signs from n's low bits.
+/// the mathematics of [`sin_cos_f64`] and no branches (see the kernel in `simd`), in
+/// the build's instruction set.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
-    use core::arch::x86_64::*;
-    // SAFETY: SSE2 is part of the x86_64 baseline, so every intrinsic here is
-    // available; the two stores write four doubles into `out`, which holds four.
-    unsafe {
-        let splat = |v: f64| _mm_set1_pd(v);
-        // a·b + c and c − a·b, fused where the target has FMA.
-        #[cfg(target_feature = "fma")]
-        let (fmadd, fnmadd) = (
-            |a, b, c| _mm_fmadd_pd(a, b, c),
-            |a, b, c| _mm_fnmadd_pd(a, b, c),
-        );
-        #[cfg(not(target_feature = "fma"))]
-        let (fmadd, fnmadd) = (
-            |a, b, c| _mm_add_pd(_mm_mul_pd(a, b), c),
-            |a, b, c| _mm_sub_pd(c, _mm_mul_pd(a, b)),
-        );
-        let x = _mm_set_pd(b, a);
-        let big = fmadd(x, splat(INVPIO2), splat(ROUND));
-        let f = _mm_sub_pd(big, splat(ROUND));
-        let two_diff = |p: __m128d, q: __m128d| {
-            let s = _mm_sub_pd(p, q);
-            let bb = _mm_sub_pd(s, p);
-            let e = _mm_sub_pd(_mm_sub_pd(p, _mm_sub_pd(s, bb)), _mm_add_pd(q, bb));
-            (s, e)
-        };
-        let t = fnmadd(f, splat(PIO2_1), x);
-        let (r2, e2) = two_diff(t, _mm_mul_pd(f, splat(PIO2_2)));
-        let (r3, e3) = two_diff(r2, _mm_mul_pd(f, splat(PIO2_3)));
-        let tail = _mm_sub_pd(_mm_mul_pd(f, splat(PIO2_3T)), _mm_add_pd(e2, e3));
-        let y0 = _mm_sub_pd(r3, tail);
-        let y1 = _mm_sub_pd(_mm_sub_pd(r3, y0), tail);
-        // Kernels.
-        let z = _mm_mul_pd(y0, y0);
-        let v = _mm_mul_pd(z, y0);
-        let z2 = _mm_mul_pd(z, z);
-        let z4 = _mm_mul_pd(z2, z2);
-        let lin = |a: f64, b: f64| fmadd(z, splat(b), splat(a));
-        let rs = fmadd(z4, splat(S6), fmadd(z2, lin(S4, S5), lin(S2, S3)));
-        let half = splat(0.5);
-        // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
-        let inner = _mm_sub_pd(_mm_mul_pd(half, y1), _mm_mul_pd(v, rs));
-        let sn = _mm_sub_pd(
-            y0,
-            _mm_sub_pd(
-                _mm_sub_pd(_mm_mul_pd(z, inner), y1),
-                _mm_mul_pd(v, splat(S1)),
-            ),
-        );
-        let pc = fmadd(z4, lin(C5, C6), fmadd(z2, lin(C3, C4), lin(C1, C2)));
-        // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above 0x3fe90000,
-        // else |y0|/4 with the low word cleared.
-        let abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fff_ffff_ffff_ffff));
-        let ay = _mm_and_pd(y0, abs_mask);
-        let quarter = _mm_castsi128_pd(_mm_sub_epi64(
-            _mm_and_si128(_mm_castpd_si128(ay), _mm_set1_epi64x(-0x1_0000_0000)),
-            _mm_set1_epi64x(0x0020_0000_0000_0000),
-        ));
-        let small = _mm_cmplt_pd(ay, splat(f64::from_bits(0x3fd3_3333_0000_0000)));
-        let large = _mm_cmpge_pd(ay, splat(f64::from_bits(0x3fe9_0001_0000_0000)));
-        let qx = _mm_or_pd(
-            _mm_and_pd(large, splat(0.28125)),
-            _mm_andnot_pd(_mm_or_pd(small, large), quarter),
-        );
-        // cos = (1 − qx) − ((½z − qx) − (z²·pc − y0·y1))
-        let cs = _mm_sub_pd(
-            _mm_sub_pd(splat(1.0), qx),
-            _mm_sub_pd(
-                _mm_sub_pd(_mm_mul_pd(half, z), qx),
-                _mm_sub_pd(_mm_mul_pd(z2, pc), _mm_mul_pd(y0, y1)),
-            ),
-        );
-        // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits 1 of
-        // n and n + 1.
-        let n = _mm_castpd_si128(big);
-        let lane = |bit0: __m128i| {
-            let m = _mm_srai_epi32(_mm_slli_epi64(bit0, 63), 31);
-            _mm_castsi128_pd(_mm_shuffle_epi32(m, 0xf5))
-        };
-        let swap = lane(n);
-        let sign_s = _mm_castsi128_pd(_mm_slli_epi64(_mm_srli_epi64(n, 1), 63));
-        let n1 = _mm_add_epi64(n, _mm_set1_epi64x(1));
-        let sign_c = _mm_castsi128_pd(_mm_slli_epi64(_mm_srli_epi64(n1, 1), 63));
-        let first = _mm_or_pd(_mm_and_pd(swap, cs), _mm_andnot_pd(swap, sn));
-        let second = _mm_or_pd(_mm_and_pd(swap, sn), _mm_andnot_pd(swap, cs));
-        let s = _mm_xor_pd(first, sign_s);
-        let c = _mm_xor_pd(second, sign_c);
-        let mut out = [0.0f64; 4];
-        _mm_storeu_pd(out.as_mut_ptr(), s);
-        _mm_storeu_pd(out.as_mut_ptr().add(2), c);
-        ((out[0], out[1]), (out[2], out[3]))
-    }
+    use simd::{kernel, Lanes, Pair};
+    // SAFETY: SSE2 is part of the x86_64 baseline; FMA only where the target has it.
+    let (s, c) = unsafe { kernel::<Pair, BUILD_FUSED>(Pair::load([a, b])) };
+    // SAFETY: as above.
+    let (s, c) = unsafe { (s.store(), c.store()) };
+    ((s[0], s[1]), (c[0], c[1]))
 }
 
 /// [`sin_cos_pair`] for four lanes in AVX2 registers (the same operations, so the
@@ -324,96 +288,11 @@ pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
 #[inline]
 pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    use core::arch::x86_64::*;
-    // SAFETY: this function is built only for targets with AVX2; the load and the
-    // stores move four doubles from `x` and into `so`, `co`, which hold four each.
+    use simd::{kernel, Lanes, Quad};
+    // SAFETY: this is built only for targets with AVX2; FMA only where it has it.
     unsafe {
-        let splat = |v: f64| _mm256_set1_pd(v);
-        // a·b + c and c − a·b, fused where the target has FMA.
-        #[cfg(target_feature = "fma")]
-        let (fmadd, fnmadd) = (
-            |a, b, c| _mm256_fmadd_pd(a, b, c),
-            |a, b, c| _mm256_fnmadd_pd(a, b, c),
-        );
-        #[cfg(not(target_feature = "fma"))]
-        let (fmadd, fnmadd) = (
-            |a, b, c| _mm256_add_pd(_mm256_mul_pd(a, b), c),
-            |a, b, c| _mm256_sub_pd(c, _mm256_mul_pd(a, b)),
-        );
-        let x = _mm256_loadu_pd(x.as_ptr());
-        let big = fmadd(x, splat(INVPIO2), splat(ROUND));
-        let f = _mm256_sub_pd(big, splat(ROUND));
-        let two_diff = |p: __m256d, q: __m256d| {
-            let s = _mm256_sub_pd(p, q);
-            let bb = _mm256_sub_pd(s, p);
-            let e = _mm256_sub_pd(_mm256_sub_pd(p, _mm256_sub_pd(s, bb)), _mm256_add_pd(q, bb));
-            (s, e)
-        };
-        let t = fnmadd(f, splat(PIO2_1), x);
-        let (r2, e2) = two_diff(t, _mm256_mul_pd(f, splat(PIO2_2)));
-        let (r3, e3) = two_diff(r2, _mm256_mul_pd(f, splat(PIO2_3)));
-        let tail = _mm256_sub_pd(_mm256_mul_pd(f, splat(PIO2_3T)), _mm256_add_pd(e2, e3));
-        let y0 = _mm256_sub_pd(r3, tail);
-        let y1 = _mm256_sub_pd(_mm256_sub_pd(r3, y0), tail);
-        // Kernels.
-        let z = _mm256_mul_pd(y0, y0);
-        let v = _mm256_mul_pd(z, y0);
-        let z2 = _mm256_mul_pd(z, z);
-        let z4 = _mm256_mul_pd(z2, z2);
-        let lin = |a: f64, b: f64| fmadd(z, splat(b), splat(a));
-        let rs = fmadd(z4, splat(S6), fmadd(z2, lin(S4, S5), lin(S2, S3)));
-        let half = splat(0.5);
-        // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
-        let inner = _mm256_sub_pd(_mm256_mul_pd(half, y1), _mm256_mul_pd(v, rs));
-        let sn = _mm256_sub_pd(
-            y0,
-            _mm256_sub_pd(
-                _mm256_sub_pd(_mm256_mul_pd(z, inner), y1),
-                _mm256_mul_pd(v, splat(S1)),
-            ),
-        );
-        let pc = fmadd(z4, lin(C5, C6), fmadd(z2, lin(C3, C4), lin(C1, C2)));
-        // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above 0x3fe90000,
-        // else |y0|/4 with the low word cleared.
-        let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fff_ffff_ffff_ffff));
-        let ay = _mm256_and_pd(y0, abs_mask);
-        let quarter = _mm256_castsi256_pd(_mm256_sub_epi64(
-            _mm256_and_si256(_mm256_castpd_si256(ay), _mm256_set1_epi64x(-0x1_0000_0000)),
-            _mm256_set1_epi64x(0x0020_0000_0000_0000),
-        ));
-        let small = _mm256_cmp_pd::<_CMP_LT_OQ>(ay, splat(f64::from_bits(0x3fd3_3333_0000_0000)));
-        let large = _mm256_cmp_pd::<_CMP_GE_OQ>(ay, splat(f64::from_bits(0x3fe9_0001_0000_0000)));
-        let qx = _mm256_or_pd(
-            _mm256_and_pd(large, splat(0.28125)),
-            _mm256_andnot_pd(_mm256_or_pd(small, large), quarter),
-        );
-        // cos = (1 − qx) − ((½z − qx) − (z²·pc − y0·y1))
-        let cs = _mm256_sub_pd(
-            _mm256_sub_pd(splat(1.0), qx),
-            _mm256_sub_pd(
-                _mm256_sub_pd(_mm256_mul_pd(half, z), qx),
-                _mm256_sub_pd(_mm256_mul_pd(z2, pc), _mm256_mul_pd(y0, y1)),
-            ),
-        );
-        // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits 1 of
-        // n and n + 1.
-        let n = _mm256_castpd_si256(big);
-        let lane = |bit0: __m256i| {
-            let m = _mm256_srai_epi32(_mm256_slli_epi64(bit0, 63), 31);
-            _mm256_castsi256_pd(_mm256_shuffle_epi32(m, 0xf5))
-        };
-        let swap = lane(n);
-        let sign_s = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_srli_epi64(n, 1), 63));
-        let n1 = _mm256_add_epi64(n, _mm256_set1_epi64x(1));
-        let sign_c = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_srli_epi64(n1, 1), 63));
-        let first = _mm256_or_pd(_mm256_and_pd(swap, cs), _mm256_andnot_pd(swap, sn));
-        let second = _mm256_or_pd(_mm256_and_pd(swap, sn), _mm256_andnot_pd(swap, cs));
-        let s = _mm256_xor_pd(first, sign_s);
-        let c = _mm256_xor_pd(second, sign_c);
-        let (mut so, mut co) = ([0.0f64; 4], [0.0f64; 4]);
-        _mm256_storeu_pd(so.as_mut_ptr(), s);
-        _mm256_storeu_pd(co.as_mut_ptr(), c);
-        (so, co)
+        let (s, c) = kernel::<Quad, BUILD_FUSED>(Quad::load(x));
+        (s.store(), c.store())
     }
 }
 
@@ -423,6 +302,300 @@ pub fn sin_cos_quad(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
 pub fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     let ((sa, ca), (sb, cb)) = (sin_cos(a), sin_cos(b));
     ((sa, sb), (ca, cb))
+}
+
+/// The branch-free kernel, written once over two lanes (SSE2) or four (AVX2).
+#[cfg(target_arch = "x86_64")]
+mod simd {
+    use super::*;
+    use core::arch::x86_64::*;
+
+    /// Lanes of `f64` and the operations the kernel needs; the integer ones act on
+    /// each lane's 64 bits. Every method is unsafe: [`Quad`]'s need AVX2 (`fmadd`,
+    /// `fnmadd` FMA) on the CPU that runs them.
+    pub(super) trait Lanes: Copy {
+        /// The lanes as an array.
+        type A;
+        unsafe fn load(x: Self::A) -> Self;
+        unsafe fn store(self) -> Self::A;
+        unsafe fn splat(v: f64) -> Self;
+        unsafe fn bits(v: i64) -> Self;
+        unsafe fn add(self, b: Self) -> Self;
+        unsafe fn sub(self, b: Self) -> Self;
+        unsafe fn mul(self, b: Self) -> Self;
+        /// self·b + c, one rounding.
+        unsafe fn fmadd(self, b: Self, c: Self) -> Self;
+        /// c − self·b, one rounding.
+        unsafe fn fnmadd(self, b: Self, c: Self) -> Self;
+        unsafe fn and(self, b: Self) -> Self;
+        /// ¬self ∧ b.
+        unsafe fn andnot(self, b: Self) -> Self;
+        unsafe fn or(self, b: Self) -> Self;
+        unsafe fn xor(self, b: Self) -> Self;
+        unsafe fn lt(self, b: Self) -> Self;
+        unsafe fn ge(self, b: Self) -> Self;
+        unsafe fn and_i(self, b: Self) -> Self;
+        unsafe fn add_i(self, b: Self) -> Self;
+        unsafe fn sub_i(self, b: Self) -> Self;
+        unsafe fn shl<const K: i32>(self) -> Self;
+        unsafe fn shr<const K: i32>(self) -> Self;
+        /// All ones in the lanes whose bit 0 is set, zeros in the others.
+        unsafe fn bit0_mask(self) -> Self;
+    }
+
+    /// Two lanes in an SSE2 register.
+    #[derive(Clone, Copy)]
+    pub(super) struct Pair(__m128d);
+    /// Four lanes in an AVX register.
+    #[derive(Clone, Copy)]
+    pub(super) struct Quad(__m256d);
+
+    /// The methods of [`Lanes`] from one register width's intrinsics.
+    macro_rules! lanes {
+        ($t:ident, $n:literal, $load:ident, $store:ident, $set1:ident,
+         $set1i:ident, $add:ident, $sub:ident, $mul:ident, $fmadd:ident, $fnmadd:ident,
+         $and:ident, $andnot:ident, $or:ident, $xor:ident, $lt:path, $ge:path,
+         $andi:ident, $addi:ident, $subi:ident, $slli:ident, $srli:ident, $srai:ident,
+         $shuf:ident, $topd:ident, $tosi:ident) => {
+            impl Lanes for $t {
+                type A = [f64; $n];
+                #[inline(always)]
+                unsafe fn load(x: [f64; $n]) -> Self {
+                    // SAFETY: `x` holds the register's lanes.
+                    unsafe { $t($load(x.as_ptr())) }
+                }
+                #[inline(always)]
+                unsafe fn store(self) -> [f64; $n] {
+                    let mut out = [0.0f64; $n];
+                    // SAFETY: `out` holds the register's lanes.
+                    unsafe { $store(out.as_mut_ptr(), self.0) };
+                    out
+                }
+                #[inline(always)]
+                unsafe fn splat(v: f64) -> Self {
+                    unsafe { $t($set1(v)) }
+                }
+                #[inline(always)]
+                unsafe fn bits(v: i64) -> Self {
+                    unsafe { $t($topd($set1i(v))) }
+                }
+                #[inline(always)]
+                unsafe fn add(self, b: Self) -> Self {
+                    unsafe { $t($add(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn sub(self, b: Self) -> Self {
+                    unsafe { $t($sub(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn mul(self, b: Self) -> Self {
+                    unsafe { $t($mul(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn fmadd(self, b: Self, c: Self) -> Self {
+                    unsafe { $t($fmadd(self.0, b.0, c.0)) }
+                }
+                #[inline(always)]
+                unsafe fn fnmadd(self, b: Self, c: Self) -> Self {
+                    unsafe { $t($fnmadd(self.0, b.0, c.0)) }
+                }
+                #[inline(always)]
+                unsafe fn and(self, b: Self) -> Self {
+                    unsafe { $t($and(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn andnot(self, b: Self) -> Self {
+                    unsafe { $t($andnot(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn or(self, b: Self) -> Self {
+                    unsafe { $t($or(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn xor(self, b: Self) -> Self {
+                    unsafe { $t($xor(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn lt(self, b: Self) -> Self {
+                    unsafe { $t($lt(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn ge(self, b: Self) -> Self {
+                    unsafe { $t($ge(self.0, b.0)) }
+                }
+                #[inline(always)]
+                unsafe fn and_i(self, b: Self) -> Self {
+                    unsafe { $t($topd($andi($tosi(self.0), $tosi(b.0)))) }
+                }
+                #[inline(always)]
+                unsafe fn add_i(self, b: Self) -> Self {
+                    unsafe { $t($topd($addi($tosi(self.0), $tosi(b.0)))) }
+                }
+                #[inline(always)]
+                unsafe fn sub_i(self, b: Self) -> Self {
+                    unsafe { $t($topd($subi($tosi(self.0), $tosi(b.0)))) }
+                }
+                #[inline(always)]
+                unsafe fn shl<const K: i32>(self) -> Self {
+                    unsafe { $t($topd($slli::<K>($tosi(self.0)))) }
+                }
+                #[inline(always)]
+                unsafe fn shr<const K: i32>(self) -> Self {
+                    unsafe { $t($topd($srli::<K>($tosi(self.0)))) }
+                }
+                #[inline(always)]
+                unsafe fn bit0_mask(self) -> Self {
+                    // Bit 0 to the sign of the lane's high half, spread over that half,
+                    // then the high half copied to both.
+                    unsafe {
+                        let m = $srai::<31>($slli::<63>($tosi(self.0)));
+                        $t($topd($shuf::<0xf5>(m)))
+                    }
+                }
+            }
+        };
+    }
+
+    lanes!(
+        Pair,
+        2,
+        _mm_loadu_pd,
+        _mm_storeu_pd,
+        _mm_set1_pd,
+        _mm_set1_epi64x,
+        _mm_add_pd,
+        _mm_sub_pd,
+        _mm_mul_pd,
+        _mm_fmadd_pd,
+        _mm_fnmadd_pd,
+        _mm_and_pd,
+        _mm_andnot_pd,
+        _mm_or_pd,
+        _mm_xor_pd,
+        _mm_cmplt_pd,
+        _mm_cmpge_pd,
+        _mm_and_si128,
+        _mm_add_epi64,
+        _mm_sub_epi64,
+        _mm_slli_epi64,
+        _mm_srli_epi64,
+        _mm_srai_epi32,
+        _mm_shuffle_epi32,
+        _mm_castsi128_pd,
+        _mm_castpd_si128
+    );
+    lanes!(
+        Quad,
+        4,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd,
+        _mm256_set1_pd,
+        _mm256_set1_epi64x,
+        _mm256_add_pd,
+        _mm256_sub_pd,
+        _mm256_mul_pd,
+        _mm256_fmadd_pd,
+        _mm256_fnmadd_pd,
+        _mm256_and_pd,
+        _mm256_andnot_pd,
+        _mm256_or_pd,
+        _mm256_xor_pd,
+        _mm256_cmp_pd::<_CMP_LT_OQ>,
+        _mm256_cmp_pd::<_CMP_GE_OQ>,
+        _mm256_and_si256,
+        _mm256_add_epi64,
+        _mm256_sub_epi64,
+        _mm256_slli_epi64,
+        _mm256_srli_epi64,
+        _mm256_srai_epi32,
+        _mm256_shuffle_epi32,
+        _mm256_castsi256_pd,
+        _mm256_castpd_si256
+    );
+
+    /// (sin x, cos x) lane by lane for |x| < 823 549.6, with the mathematics of
+    /// [`sin_cos_f64`] and no branches: the quadrant n by rounding x·2/π; x − n·π/2 in
+    /// double-double from fdlibm's four parts of π/2 (151 bits), the two subtractions
+    /// after the exact first one with their exact errors (two-sum); fdlibm's kernels,
+    /// its case split of the cosine written as a selection; the quadrant's swap and
+    /// signs from n's low bits. With `FUSED` the quadrant's rounding, the first
+    /// reduction step (exact either way: P1 has 33 bits, n at most 20) and the
+    /// polynomial steps are fused multiply–adds.
+    ///
+    /// # Safety
+    /// The CPU must have what `V`'s methods need, and FMA with `FUSED`.
+    #[inline(always)]
+    pub(super) unsafe fn kernel<V: Lanes, const FUSED: bool>(x: V) -> (V, V) {
+        // SAFETY: the caller's promise.
+        unsafe {
+            let splat = |v: f64| V::splat(v);
+            // a·b + c and c − a·b.
+            let fmadd = |a: V, b: V, c: V| {
+                if FUSED {
+                    a.fmadd(b, c)
+                } else {
+                    a.mul(b).add(c)
+                }
+            };
+            let fnmadd = |a: V, b: V, c: V| {
+                if FUSED {
+                    a.fnmadd(b, c)
+                } else {
+                    c.sub(a.mul(b))
+                }
+            };
+            let big = fmadd(x, splat(INVPIO2), splat(ROUND));
+            let f = big.sub(splat(ROUND));
+            let two_diff = |p: V, q: V| {
+                let s = p.sub(q);
+                let bb = s.sub(p);
+                let e = p.sub(s.sub(bb)).sub(q.add(bb));
+                (s, e)
+            };
+            let t = fnmadd(f, splat(PIO2_1), x);
+            let (r2, e2) = two_diff(t, f.mul(splat(PIO2_2)));
+            let (r3, e3) = two_diff(r2, f.mul(splat(PIO2_3)));
+            let tail = f.mul(splat(PIO2_3T)).sub(e2.add(e3));
+            let y0 = r3.sub(tail);
+            let y1 = r3.sub(y0).sub(tail);
+            // Kernels.
+            let z = y0.mul(y0);
+            let v = z.mul(y0);
+            let z2 = z.mul(z);
+            let z4 = z2.mul(z2);
+            let lin = |a: f64, b: f64| fmadd(z, splat(b), splat(a));
+            let rs = fmadd(z4, splat(S6), fmadd(z2, lin(S4, S5), lin(S2, S3)));
+            let half = splat(0.5);
+            // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
+            let inner = half.mul(y1).sub(v.mul(rs));
+            let sn = y0.sub(z.mul(inner).sub(y1).sub(v.mul(splat(S1))));
+            let pc = fmadd(z4, lin(C5, C6), fmadd(z2, lin(C3, C4), lin(C1, C2)));
+            // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above
+            // 0x3fe90000, else |y0|/4 with the low word cleared.
+            let ay = y0.and(V::bits(0x7fff_ffff_ffff_ffff));
+            let quarter = ay
+                .and_i(V::bits(-0x1_0000_0000))
+                .sub_i(V::bits(0x0020_0000_0000_0000));
+            let small = ay.lt(splat(f64::from_bits(0x3fd3_3333_0000_0000)));
+            let large = ay.ge(splat(f64::from_bits(0x3fe9_0001_0000_0000)));
+            let qx = large
+                .and(splat(0.28125))
+                .or(small.or(large).andnot(quarter));
+            // cos = (1 − qx) − ((½z − qx) − (z²·pc − y0·y1))
+            let cs = splat(1.0)
+                .sub(qx)
+                .sub(half.mul(z).sub(qx).sub(z2.mul(pc).sub(y0.mul(y1))));
+            // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits
+            // 1 of n and n + 1.
+            let n = big;
+            let swap = n.bit0_mask();
+            let sign_s = n.shr::<1>().shl::<63>();
+            let sign_c = n.add_i(V::bits(1)).shr::<1>().shl::<63>();
+            let first = swap.and(cs).or(swap.andnot(sn));
+            let second = swap.and(sn).or(swap.andnot(cs));
+            (first.xor(sign_s), second.xor(sign_c))
+        }
+    }
 }
 
 #[cfg(test)]
@@ -622,6 +795,69 @@ mod tests {
             check::<8>(&x);
             check::<9>(&x);
         }
+    }
+
+    /// The run-time AVX2 and FMA form ([`crate::cpu::AvxFma`]): within 1 ulp of the
+    /// platform, near multiples of π/2 too; four lanes, pairs and a lone angle give
+    /// each element the same bits; the bad-argument path leaves the others' bits.
+    #[cfg(feature = "std")]
+    #[test]
+    fn avx_fma_form() {
+        use crate::cpu::{AvxFma, Cpu};
+        let Some(cpu) = AvxFma::detect() else {
+            eprintln!("no AVX2 and FMA here (or DYNGEN_CPU=baseline): nothing to test");
+            return;
+        };
+        let mut rng = Rng(0x0123_4567_89ab_cdef);
+        let mut worst = 0;
+        for range in [0.5, 4.0, 20.0, 1e3, 8e5] {
+            for _ in 0..40_000 {
+                let x: [f64; 7] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * range);
+                let (s, c) = cpu.sin_cos_all(x);
+                for k in 0..7 {
+                    let (s1, c1) = cpu.sin_cos_all([x[k]]);
+                    assert_eq!(
+                        (s[k].to_bits(), c[k].to_bits()),
+                        (s1[0].to_bits(), c1[0].to_bits())
+                    );
+                    worst = worst
+                        .max(ulps(s[k], x[k].sin()))
+                        .max(ulps(c[k], x[k].cos()));
+                }
+                let (s4, c4) = cpu.sin_cos_all([x[0], x[1], x[2], x[3]]);
+                assert_eq!(
+                    s4.map(f64::to_bits),
+                    [s[0], s[1], s[2], s[3]].map(f64::to_bits)
+                );
+                assert_eq!(
+                    c4.map(f64::to_bits),
+                    [c[0], c[1], c[2], c[3]].map(f64::to_bits)
+                );
+                let mut y = x;
+                y[2] = f64::NAN;
+                let (sy, cy) = cpu.sin_cos_all(y);
+                assert!(sy[2].is_nan() && cy[2].is_nan());
+                assert_eq!(sy[6].to_bits(), s[6].to_bits());
+                assert_eq!(cy[0].to_bits(), c[0].to_bits());
+            }
+        }
+        for k in (-20_000i32..=20_000).filter(|k| *k != 0) {
+            let base = k as f64 * core::f64::consts::FRAC_PI_2;
+            let x = [
+                base,
+                f64::from_bits(base.to_bits() + 1),
+                f64::from_bits(base.to_bits() - 1),
+                base + 0.29,
+                base + 0.31,
+            ];
+            let (s, c) = cpu.sin_cos_all(x);
+            for i in 0..5 {
+                worst = worst
+                    .max(ulps(s[i], x[i].sin()))
+                    .max(ulps(c[i], x[i].cos()));
+            }
+        }
+        assert!(worst <= 1, "worst difference {worst} ulp");
     }
 
     /// Four lanes give what two pairs give, bit for bit.

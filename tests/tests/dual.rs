@@ -29,14 +29,17 @@ fn state(rng: &mut Rng) -> (V, V, V) {
 }
 
 /// The value part of a dual-number result against the f64 result: the same operations,
-/// so bit for bit; except where the build has FMA, where the f64 code fuses products
-/// into sums (`dyngen::fma`) and the dual numbers do not: then to rounding.
+/// so bit for bit; except where the f64 code fuses products into sums and the dual
+/// numbers do not (the build has FMA, `dyngen::fma`, or the CPU has AVX2 and FMA and
+/// the f64 calls take them at run time, `dyngen::cpu`): then to rounding.
 fn assert_value_part<const R: usize, const C: usize>(
     dual: SMatrix<f64, R, C>,
     plain: SMatrix<f64, R, C>,
     what: &str,
 ) {
-    if cfg!(all(target_arch = "x86_64", target_feature = "fma")) {
+    let fused = cfg!(all(target_arch = "x86_64", target_feature = "fma"))
+        || dyngen::cpu::AvxFma::detect().is_some();
+    if fused {
         let e = max_abs(&(dual - plain)) / max_abs(&plain).max(1e-300);
         assert!(e < 1e-14, "{what}: {e:e}");
     } else {

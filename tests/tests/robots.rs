@@ -66,6 +66,88 @@ macro_rules! robot_tests {
                 assert!(worst.0 < 1e-10 && worst.1 < 1e-12, "{worst:?}");
             }
 
+            /// Every function against its body run with `cpu::Baseline` (the build's
+            /// own instruction set): those without an AVX2 and FMA copy bit for bit,
+            /// the others to rounding; and where the build lacks FMA but the CPU has
+            /// AVX2 and FMA, the calls of the copies really took the fused path (some
+            /// bits differ).
+            #[test]
+            fn dispatched_and_baseline_agree() {
+                use dyngen::cpu::Baseline as B;
+                let p = $params;
+                let model = R::model(&p);
+                let a = R::coefficients(&p);
+                let mut rng = Rng(91);
+                let (mut worst, mut differ) = (0.0f64, 0usize);
+                let mut cmp = |name: &str, x: &[f64], y: &[f64]| {
+                    let bits = x.iter().zip(y).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+                    if R::CPU_DISPATCHED.contains(&name) {
+                        worst = worst.max(rel_err(x, y, 1e-300));
+                        differ += bits;
+                    } else {
+                        assert_eq!(bits, 0, "{name} has no copy, yet its bits differ");
+                    }
+                };
+                for _ in 0..50 {
+                    let (q, qd, qdd) = random_state::<N>(&model, &mut rng, $stroke);
+                    cmp(
+                        "mass_matrix",
+                        R::mass_matrix(&q, &a).as_slice(),
+                        R::__mass_matrix(B, &q, &a).as_slice(),
+                    );
+                    cmp(
+                        "coriolis_matrix",
+                        R::coriolis_matrix(&q, &qd, &a).as_slice(),
+                        R::__coriolis_matrix(B, &q, &qd, &a).as_slice(),
+                    );
+                    cmp(
+                        "coriolis_vector",
+                        R::coriolis_vector(&q, &qd, &a).as_slice(),
+                        R::__coriolis_vector(B, &q, &qd, &a).as_slice(),
+                    );
+                    cmp("gravity", R::gravity(&q, &a).as_slice(), R::__gravity(B, &q, &a).as_slice());
+                    cmp(
+                        "nonlinear_effects",
+                        R::nonlinear_effects(&q, &qd, &a).as_slice(),
+                        R::__nonlinear_effects(B, &q, &qd, &a).as_slice(),
+                    );
+                    cmp(
+                        "inverse_dynamics",
+                        R::inverse_dynamics(&q, &qd, &qdd, &a).as_slice(),
+                        R::__inverse_dynamics(B, &q, &qd, &qdd, &a).as_slice(),
+                    );
+                    cmp(
+                        "regressor",
+                        R::regressor(&q, &qd, &qdd).as_slice(),
+                        R::__regressor(B, &q, &qd, &qdd).as_slice(),
+                    );
+                    cmp(
+                        "kinetic_energy",
+                        &[R::kinetic_energy(&q, &qd, &a)],
+                        &[R::__kinetic_energy(B, &q, &qd, &a)],
+                    );
+                    cmp(
+                        "potential_energy",
+                        &[R::potential_energy(&q, &a)],
+                        &[R::__potential_energy(B, &q, &a)],
+                    );
+                    let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
+                    let f = R::forward_dynamics(&q, &qd, &tau, &a).expect("M positive definite");
+                    let fb = R::__forward_dynamics(B, &q, &qd, &tau, &a).expect("M positive definite");
+                    cmp("forward_dynamics", f.as_slice(), fb.as_slice());
+                }
+                let fused = dyngen::cpu::AvxFma::detect().is_some()
+                    && cfg!(all(target_arch = "x86_64", not(target_feature = "fma")))
+                    && !R::CPU_DISPATCHED.is_empty();
+                eprintln!(
+                    "{}: copies for {:?}; worst {worst:e}, {differ} values differ in bits, fused path: {fused}",
+                    stringify!($module),
+                    R::CPU_DISPATCHED
+                );
+                assert!(worst < 1e-9, "{worst:e}");
+                assert_eq!(differ > 0, fused, "{differ} values differ in bits");
+            }
+
             #[test]
             fn physical_properties() {
                 let ph = physics::<R, N, K>(&$params, 100, 5, $stroke);

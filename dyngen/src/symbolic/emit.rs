@@ -10,7 +10,7 @@ use super::setup::TailVar;
 use super::spec::{Elementary, Expr, Ratio};
 use super::{Derivation, PolyData, Term};
 use crate::model::JointKind;
-use proc_macro2::{Ident, Literal, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 use std::collections::{BTreeSet, HashMap};
 
@@ -256,9 +256,7 @@ fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) -> TokenStr
             0 => {}
             // One joint: the scalar path; several: two at a time (`sin_cos_all`).
             1 => out.extend(quote!(let (#(#s)*, #(#c)*) = ::dyngen::trig::sin_cos(#(#q)*);)),
-            _ => out.extend(
-                quote!(let ([#(#s),*], [#(#c),*]) = ::dyngen::trig::sin_cos_all([#(#q),*]);),
-            ),
+            _ => out.extend(quote!(let ([#(#s),*], [#(#c),*]) = cpu.sin_cos_all([#(#q),*]);)),
         }
     }
     for inp in inputs {
@@ -318,10 +316,9 @@ fn ldlt_solve(n: usize, m: &[TokenStream], b: &[TokenStream]) -> TokenStream {
     let one = |name: &str, i: usize| format_ident!("{}{}", name, i);
     // acc − Σ x·y over the pairs, fused where the target has FMA.
     let minus = |acc: TokenStream, pairs: Vec<(Ident, Ident)>| {
-        pairs.into_iter().fold(
-            acc,
-            |acc, (x, y)| quote!(::dyngen::fma::neg_mul_add(#x, #y, #acc)),
-        )
+        pairs
+            .into_iter()
+            .fold(acc, |acc, (x, y)| quote!(cpu.neg_mul_add(#x, #y, #acc)))
     };
     let mut out = TokenStream::new();
     for j in 0..n {
@@ -932,8 +929,8 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             let solve = ldlt_solve(n, &m, &rhs);
             quote! {
                 let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
-                let rhs = tau - #model::inverse_dynamics(q, qd, &zero, a);
-                let m = #model::mass_matrix(q, a);
+                let rhs = tau - #model::__inverse_dynamics(cpu, q, qd, &zero, a);
+                let m = #model::__mass_matrix(cpu, q, a);
                 #solve
             }
         }
@@ -1259,6 +1256,117 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     let params_doc = format!(
         "Physical parameters of [`{name_str}`], one per symbolic value in its description."
     );
+    // The functions over any scalar T, each dispatched on the CPU (`dispatched`).
+    let st = |s: &TokenStream| s.clone();
+    let vn = |s: &TokenStream| quote!(::dyngen::nalgebra::SVector<#s, #n>);
+    let vk = |s: &TokenStream| quote!(::dyngen::nalgebra::SVector<#s, #k>);
+    let mnn = |s: &TokenStream| quote!(::dyngen::nalgebra::SMatrix<#s, #n, #n>);
+    let mnk = |s: &TokenStream| quote!(::dyngen::nalgebra::SMatrix<#s, #n, #k>);
+    let fwd = |s: &TokenStream| quote!(::core::result::Result<::dyngen::nalgebra::SVector<#s, #n>, ::dyngen::NotPositiveDefinite>);
+    let mut with_copy: Vec<String> = Vec::new();
+    // `calls`: the other generated functions the body runs (with its `cpu`); it gets a
+    // copy where one of them has one.
+    let mut f = |name: &str,
+                 doc: &str,
+                 args: &[(&str, Ty)],
+                 ret: Ty,
+                 body: &TokenStream,
+                 calls: &[&str]| {
+        let inherit = calls.iter().any(|c| with_copy.iter().any(|w| w == c));
+        let (tokens, worth) = dispatched(model, name, doc, args, ret, body, inherit);
+        if worth {
+            with_copy.push(name.to_string());
+        }
+        tokens
+    };
+    let nle_doc = "The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0 less \
+                   friction; the bias term of computed-torque control), in one program.";
+    let mass_fn = f(
+        "mass_matrix",
+        &m_doc,
+        &[("q", &vn), ("a", &vk)],
+        &mnn,
+        &mass_body,
+        &[],
+    );
+    let coriolis_fn = f(
+        "coriolis_matrix",
+        &cm_doc,
+        &[("q", &vn), ("qd", &vn), ("a", &vk)],
+        &mnn,
+        &coriolis_body,
+        &[],
+    );
+    let cvec_fn = f(
+        "coriolis_vector",
+        &c_doc,
+        &[("q", &vn), ("qd", &vn), ("a", &vk)],
+        &vn,
+        &cvec_body,
+        &[],
+    );
+    let gravity_fn = f(
+        "gravity",
+        &g_doc,
+        &[("q", &vn), ("a", &vk)],
+        &vn,
+        &gravity_body,
+        &[],
+    );
+    let nle_fn = f(
+        "nonlinear_effects",
+        nle_doc,
+        &[("q", &vn), ("qd", &vn), ("a", &vk)],
+        &vn,
+        &nle_body,
+        &[],
+    );
+    let id_fn = f(
+        "inverse_dynamics",
+        "τ = M(q) q̈ + C(q, q̇) q̇ + g(q).",
+        &[("q", &vn), ("qd", &vn), ("qdd", &vn), ("a", &vk)],
+        &vn,
+        &id_body,
+        &[],
+    );
+    let kinetic_fn = f(
+        "kinetic_energy",
+        "Kinetic energy T = ½ q̇ᵀ M(q) q̇.",
+        &[("q", &vn), ("qd", &vn), ("a", &vk)],
+        &st,
+        &kinetic_body,
+        &[],
+    );
+    let potential_fn = f(
+        "potential_energy",
+        "Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.",
+        &[("q", &vn), ("a", &vk)],
+        &st,
+        &potential_body,
+        &[],
+    );
+    let regressor_fn = f(
+        "regressor",
+        "The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.",
+        &[("q", &vn), ("qd", &vn), ("qdd", &vn)],
+        &mnk,
+        &regressor_body,
+        &[],
+    );
+    let forward_fn = f(
+        "forward_dynamics",
+        "Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free LDLᵀ \
+         solve; an error when M is not positive definite for these numbers.",
+        &[("q", &vn), ("qd", &vn), ("tau", &vn), ("a", &vk)],
+        &fwd,
+        &forward_body,
+        if d.programs.forward.is_none() {
+            &["inverse_dynamics", "mass_matrix"]
+        } else {
+            &[]
+        },
+    );
+    let n_copy = with_copy.len();
     let allow = quote!(#[allow(unused_variables, unused_parens, unused_mut, unused_assignments, non_snake_case, clippy::all, clippy::pedantic)]);
 
     quote! {
@@ -1327,6 +1435,11 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub const OPERATIONS: [(&'static str, [usize; 4], [usize; 4]); #n_full] = [#(#full_table),*];
             /// Number of `sin_cos` evaluations (one per revolute joint).
             pub const SIN_COS_CALLS: usize = #sincos;
+            /// The functions with a copy compiled for AVX2 and FMA, taken for `f64` at
+            /// run time where the build's target lacks them and the CPU has them
+            /// (`dyngen::cpu`): those that compute sines and cosines of several joints
+            /// or have enough multiply–adds to repay the call.
+            pub const CPU_DISPATCHED: [&'static str; #n_copy] = [#(#with_copy),*];
             /// M(q) entry by entry (row-major), in the a_k and sin/cos of the joint angles
             /// (angle sums folded where that is shorter: `cos(q1+q2)`).
             pub const MASS_MATRIX_FORMULAS: [&'static str; #nn] = [#(#m_text),*];
@@ -1344,37 +1457,12 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub fn coefficients(p: &#params) -> ::dyngen::nalgebra::SVector<f64, #k> {
                 #coefficients_body
             }
-            #[doc = #m_doc]
-            #[inline]
-            pub fn mass_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
-                #mass_body
-            }
-            #[doc = #cm_doc]
-            #[inline]
-            pub fn coriolis_matrix<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SMatrix<T, #n, #n> {
-                #coriolis_body
-            }
-            #[doc = #c_doc]
-            #[inline]
-            pub fn coriolis_vector<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
-                #cvec_body
-            }
-            #[doc = #g_doc]
-            #[inline]
-            pub fn gravity<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
-                #gravity_body
-            }
-            /// The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0
-            /// less friction; the bias term of computed-torque control), in one program.
-            #[inline]
-            pub fn nonlinear_effects<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
-                #nle_body
-            }
-            /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
-            #[inline]
-            pub fn inverse_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
-                #id_body
-            }
+            #mass_fn
+            #coriolis_fn
+            #cvec_fn
+            #gravity_fn
+            #nle_fn
+            #id_fn
             // Only when dyngen has `alloc` (or `std`): `Model` holds a `Vec`.
             ::dyngen::__with_alloc! {
                 /// The same robot as a numeric [`::dyngen::Model`], for `dyngen::numeric`.
@@ -1397,27 +1485,10 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             pub fn friction<T: ::dyngen::nalgebra::RealField + Copy + 'static>(qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::dyngen::nalgebra::SVector<T, #n> {
                 #friction_body
             }
-            /// Kinetic energy T = ½ q̇ᵀ M(q) q̇.
-            #[inline]
-            pub fn kinetic_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> T {
-                #kinetic_body
-            }
-            /// Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.
-            #[inline]
-            pub fn potential_energy<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> T {
-                #potential_body
-            }
-            /// The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.
-            #[inline]
-            pub fn regressor<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, qdd: &::dyngen::nalgebra::SVector<T, #n>) -> ::dyngen::nalgebra::SMatrix<T, #n, #k> {
-                #regressor_body
-            }
-            /// Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free
-            /// LDLᵀ solve; an error when M is not positive definite for these numbers.
-            #[inline]
-            pub fn forward_dynamics<T: ::dyngen::nalgebra::RealField + Copy + 'static>(q: &::dyngen::nalgebra::SVector<T, #n>, qd: &::dyngen::nalgebra::SVector<T, #n>, tau: &::dyngen::nalgebra::SVector<T, #n>, a: &::dyngen::nalgebra::SVector<T, #k>) -> ::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite> {
-                #forward_body
-            }
+            #kinetic_fn
+            #potential_fn
+            #regressor_fn
+            #forward_fn
         }
 
         impl ::dyngen::Dynamics<#n, #k> for #model {
@@ -1440,6 +1511,114 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
             fn regressor(q: &::dyngen::nalgebra::SVector<f64, #n>, qd: &::dyngen::nalgebra::SVector<f64, #n>, qdd: &::dyngen::nalgebra::SVector<f64, #n>) -> ::dyngen::nalgebra::SMatrix<f64, #n, #k> { #model::regressor(q, qd, qdd) }
         }
     }
+}
+
+/// A type in generated code, for a given scalar (`T` or `f64`).
+type Ty<'a> = &'a dyn Fn(&TokenStream) -> TokenStream;
+
+/// Fewest multiply–adds for which a body without `sin_cos_all` is dispatched.
+const DISPATCH_MIN_FUSED: usize = 32;
+
+/// Whether a body gains from its AVX2 and FMA copy. That copy is a function of its own
+/// (a function compiled for other CPU features cannot be inlined into its caller), so
+/// it costs a call and what inlining would have saved: 3–6 ns measured on the
+/// smallest arms, where the 3-joint cylindrical arm's forward dynamics took 17.5 ns
+/// instead of 11. It pays where `sin_cos_all` runs (its kernel fuses about a dozen
+/// steps per group, and AVX2 takes four angles at once; the planar 2R arm's τ went
+/// from 17.4 to 14.8 ns) or the body has at least [`DISPATCH_MIN_FUSED`] fused
+/// multiply–adds.
+fn worth_dispatching(body: &TokenStream) -> bool {
+    // The calls `cpu.<method>(…)`, found in the tokens (their text form differs
+    // between proc-macro2's and the compiler's printers).
+    fn count(ts: TokenStream, fused: &mut usize, trig: &mut bool) {
+        let toks: Vec<TokenTree> = ts.into_iter().collect();
+        for (i, t) in toks.iter().enumerate() {
+            match t {
+                TokenTree::Group(g) => count(g.stream(), fused, trig),
+                TokenTree::Ident(id) if id == "cpu" => {
+                    let dot =
+                        matches!(toks.get(i + 1), Some(TokenTree::Punct(p)) if p.as_char() == '.');
+                    match toks.get(i + 2) {
+                        Some(TokenTree::Ident(m)) if dot && m == "sin_cos_all" => *trig = true,
+                        Some(TokenTree::Ident(m))
+                            if dot && (m == "mul_add" || m == "mul_sub" || m == "neg_mul_add") =>
+                        {
+                            *fused += 1
+                        }
+                        _ => {}
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    let (mut fused, mut trig) = (0, false);
+    count(body.clone(), &mut fused, &mut trig);
+    trig || fused >= DISPATCH_MIN_FUSED
+}
+
+/// One generated function over any scalar `T`. `__name` holds the body, which takes
+/// its multiply–adds and sin/cos from a `cpu: C` value (`dyngen::cpu`); `name` runs it
+/// with `AvxFma` inside a function compiled for AVX2 and FMA when `T` is `f64`, the
+/// build's target lacks them (a baseline x86_64 build), the CPU has them and the body
+/// is [`worth_dispatching`] (or `inherit`: it calls a function that is), and with
+/// `Baseline` otherwise. Returns the tokens and whether there is such a copy. The result reaches the `T` return type through `Any` (`T` is
+/// `f64` there).
+fn dispatched(
+    model: &Ident,
+    name: &str,
+    doc: &str,
+    args: &[(&str, Ty)],
+    ret: Ty,
+    body: &TokenStream,
+    inherit: bool,
+) -> (TokenStream, bool) {
+    let (t, f64t) = (quote!(T), quote!(f64));
+    let name_id = format_ident!("{}", name);
+    let inner = format_ident!("__{}", name);
+    let ids: Vec<Ident> = args.iter().map(|(a, _)| format_ident!("{}", a)).collect();
+    let tys: Vec<TokenStream> = args.iter().map(|(_, ty)| ty(&t)).collect();
+    let ftys: Vec<TokenStream> = args.iter().map(|(_, ty)| ty(&f64t)).collect();
+    let (rt, rf) = (ret(&t), ret(&f64t));
+    let bound = quote!(::dyngen::nalgebra::RealField + Copy + 'static);
+    let worth = inherit || worth_dispatching(body);
+    let dispatch = worth.then(|| {
+        quote! {
+            #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
+            if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
+                use ::core::any::Any;
+                if let (#(Some(#ids),)*) = (#((#ids as &dyn Any).downcast_ref::<#ftys>(),)*) {
+                    #[target_feature(enable = "avx2,fma")]
+                    unsafe fn fused(cpu: ::dyngen::cpu::AvxFma, #(#ids: &#ftys),*) -> #rf {
+                        #model::#inner(cpu, #(#ids),*)
+                    }
+                    // The result written straight into a slot of the return type.
+                    let mut out: Option<#rt> = None;
+                    if let Some(slot) = (&mut out as &mut dyn Any).downcast_mut::<Option<#rf>>() {
+                        // SAFETY: `detect` found AVX2 and FMA on this CPU.
+                        *slot = Some(unsafe { fused(cpu, #(#ids),*) });
+                    }
+                    if let Some(r) = out {
+                        return r;
+                    }
+                }
+            }
+        }
+    });
+    let tokens = quote! {
+        #[doc = #doc]
+        #[inline]
+        pub fn #name_id<T: #bound>(#(#ids: &#tys),*) -> #rt {
+            #dispatch
+            Self::#inner(::dyngen::cpu::Baseline, #(#ids),*)
+        }
+        #[doc(hidden)]
+        #[inline(always)]
+        pub fn #inner<T: #bound, C: ::dyngen::cpu::Cpu>(cpu: C, #(#ids: &#tys),*) -> #rt {
+            #body
+        }
+    };
+    (tokens, worth)
 }
 
 /// Fills the lower triangle with the upper one's (shared) values.
@@ -1523,7 +1702,7 @@ fn program_body(
                 };
                 for (p, q) in products {
                     let (p, q) = (slot(&p), slot(&q));
-                    expr = quote!(::dyngen::fma::mul_add(#p, #q, #expr));
+                    expr = quote!(cpu.mul_add(#p, #q, #expr));
                 }
                 expr
             }
@@ -1537,11 +1716,11 @@ fn program_body(
                         }
                         None => slot(b),
                     };
-                    quote!(::dyngen::fma::mul_sub(#p, #q, #c))
+                    quote!(cpu.mul_sub(#p, #q, #c))
                 }
                 (None, Some((p, q))) => {
                     let (p, q, c) = (slot(&p), slot(&q), slot(a));
-                    quote!(::dyngen::fma::neg_mul_add(#p, #q, #c))
+                    quote!(cpu.neg_mul_add(#p, #q, #c))
                 }
                 (None, None) => unreachable!("a fused instruction has a fused operand"),
             },

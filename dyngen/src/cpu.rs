@@ -1,0 +1,189 @@
+//! The instruction set of generated code, chosen at run time.
+//!
+//! Every generated function that takes `f64` (M, C, c, g, τ, the nonlinear effects,
+//! the energies, the regressor, forward dynamics) has its body written once, over a
+//! [`Cpu`] value through which it takes fused multiply–adds and sin/cos. A build for
+//! the x86_64 baseline (no `-C target-cpu`, so SSE2 and no FMA) compiles that body
+//! twice: with [`Baseline`], and inside a function compiled for AVX2 and FMA with
+//! [`AvxFma`]; each call takes the second when [`AvxFma::detect`] finds both on the
+//! CPU it runs on (every x86_64 CPU since 2013–2015). A build whose target already has
+//! AVX2 and FMA (`-C target-cpu=native` on such a machine, `x86-64-v3`), any other
+//! architecture, and any scalar other than `f64` use [`Baseline`] alone, which is then
+//! whatever that target has.
+//!
+//! The two differ only in rounding: a fused p·q + c rounds once, the baseline twice,
+//! so results on one machine are reproducible bit for bit, but an AVX2 machine and an
+//! older one (or the same machine with `DYNGEN_CPU=baseline`) can differ in the last
+//! bits. The environment variable `DYNGEN_CPU=baseline`, read once per process, turns
+//! the choice off (for bit-for-bit comparisons across machines, and to test the
+//! baseline path). Without `std` there is no run-time detection: [`Baseline`] only.
+
+use nalgebra::RealField;
+
+mod sealed {
+    pub trait Sealed {}
+}
+
+/// How a generated body multiplies, adds and takes sin/cos: [`Baseline`] or
+/// [`AvxFma`]. Sealed: a value of the type is the proof that the CPU can run it.
+pub trait Cpu: Copy + sealed::Sealed {
+    /// p·q + c.
+    fn mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T;
+    /// p·q − c.
+    fn mul_sub<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T;
+    /// c − p·q.
+    fn neg_mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T;
+    /// (sin x_i, cos x_i) for every element, as [`crate::trig::sin_cos_all`].
+    fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(
+        self,
+        x: [T; M],
+    ) -> ([T; M], [T; M]);
+}
+
+/// The build's own instruction set: [`crate::fma`] and [`crate::trig::sin_cos_all`]
+/// as compiled for the target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Baseline;
+
+impl sealed::Sealed for Baseline {}
+
+impl Cpu for Baseline {
+    #[inline(always)]
+    fn mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
+        crate::fma::mul_add(p, q, c)
+    }
+    #[inline(always)]
+    fn mul_sub<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
+        crate::fma::mul_sub(p, q, c)
+    }
+    #[inline(always)]
+    fn neg_mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
+        crate::fma::neg_mul_add(p, q, c)
+    }
+    #[inline(always)]
+    fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(
+        self,
+        x: [T; M],
+    ) -> ([T; M], [T; M]) {
+        crate::trig::sin_cos_all(x)
+    }
+}
+
+/// AVX2 and FMA, found on the running CPU by [`AvxFma::detect`] (the only way to get
+/// a value). `f64` multiply–adds are fused and sin/cos go four lanes at a time, as in
+/// a build for `x86-64-v3`; other scalars as [`Baseline`]. The generated code calls
+/// these from functions compiled for AVX2 and FMA, where they are inlined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AvxFma(());
+
+impl sealed::Sealed for AvxFma {}
+
+impl AvxFma {
+    /// `Some` when this is x86_64, dyngen has `std`, the CPU has AVX2 and FMA, and the
+    /// environment variable `DYNGEN_CPU` was not `baseline` when first asked (the
+    /// answer is kept for the process: one relaxed atomic load per call after that).
+    #[inline]
+    pub fn detect() -> Option<AvxFma> {
+        detected().then_some(AvxFma(()))
+    }
+}
+
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[inline]
+fn detected() -> bool {
+    use core::sync::atomic::{AtomicU8, Ordering};
+    /// 0: not asked yet; 1: no; 2: yes.
+    static STATE: AtomicU8 = AtomicU8::new(0);
+    match STATE.load(Ordering::Relaxed) {
+        0 => {
+            let off = std::env::var_os("DYNGEN_CPU").is_some_and(|v| v == "baseline");
+            let yes = !off
+                && std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma");
+            STATE.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
+            yes
+        }
+        s => s == 2,
+    }
+}
+
+#[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+#[inline(always)]
+fn detected() -> bool {
+    false
+}
+
+/// p·q + c with one rounding for `f64`, `None` for other scalars.
+#[inline(always)]
+fn fused<T: RealField + Copy + 'static>(p: T, q: T, c: T) -> Option<T> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::any::Any;
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+        let f = |x: &T| (x as &dyn Any).downcast_ref::<f64>().copied();
+        let (p, q, c) = (f(&p)?, f(&q)?, f(&c)?);
+        // SAFETY: only `AvxFma` calls this, and a value of it means the CPU has FMA.
+        let r = unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(p), _mm_set_sd(q), _mm_set_sd(c))) };
+        Some(T::from_subset(&r))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (p, q, c);
+        None
+    }
+}
+
+impl Cpu for AvxFma {
+    #[inline(always)]
+    fn mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
+        fused(p, q, c).unwrap_or_else(|| p * q + c)
+    }
+    #[inline(always)]
+    fn mul_sub<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
+        fused(p, q, -c).unwrap_or_else(|| p * q - c)
+    }
+    #[inline(always)]
+    fn neg_mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
+        fused(-p, q, c).unwrap_or_else(|| c - p * q)
+    }
+    #[inline(always)]
+    fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(
+        self,
+        x: [T; M],
+    ) -> ([T; M], [T; M]) {
+        // SAFETY: a value of `AvxFma` means the CPU has AVX2 and FMA.
+        unsafe { crate::trig::all_with::<T, M, true, true>(x) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn baseline_is_the_build() {
+        let x = 1.0 + 2f64.powi(-30);
+        let r = Baseline.mul_sub(x, x, 1.0 + 2f64.powi(-29));
+        assert_eq!(r, crate::fma::mul_sub(x, x, 1.0 + 2f64.powi(-29)));
+        let q = [0.3, -1.7, 2.9, 4.4, -0.2];
+        let (s, c) = Baseline.sin_cos_all(q);
+        assert_eq!((s, c), crate::trig::sin_cos_all(q));
+    }
+
+    /// Detection agrees with the CPU (unless `DYNGEN_CPU=baseline` turned it off), and
+    /// the detected form rounds once: (1 + 2⁻³⁰)² − (1 + 2⁻²⁹) = 2⁻⁶⁰ exactly.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[test]
+    fn detection_and_one_rounding() {
+        let off = std::env::var_os("DYNGEN_CPU").is_some_and(|v| v == "baseline");
+        let has = std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma");
+        assert_eq!(AvxFma::detect().is_some(), has && !off);
+        if let Some(cpu) = AvxFma::detect() {
+            let x = 1.0 + 2f64.powi(-30);
+            assert_eq!(cpu.mul_sub(x, x, 1.0 + 2f64.powi(-29)), 2f64.powi(-60));
+            assert_eq!(cpu.mul_add(3.0f32, 4.0, 5.0), 17.0);
+            assert_eq!(cpu.neg_mul_add(3.0, 4.0, 5.0), -7.0);
+        }
+    }
+}
