@@ -464,34 +464,43 @@ impl Planar2R {
                 not(all(target_feature = "avx2", target_feature = "fma"))
             )
         )]
-        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-            use ::core::any::Any;
-            if let (Some(q), Some(a)) = (
-                (q as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (a as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
-            ) {
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn fused(
-                    cpu: ::dyngen::cpu::AvxFma,
-                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
-                ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
-                    Planar2R::__gravity(cpu, q, a)
-                }
-                let mut out: Option<::dyngen::nalgebra::SVector<T, 2usize>> = None;
-                if let Some(slot) = (&mut out as &mut dyn Any)
-                    .downcast_mut::<Option<::dyngen::nalgebra::SVector<f64, 2usize>>>()
-                {
-                    *slot = Some(unsafe { fused(cpu, q, a) });
-                }
-                if let Some(r) = out {
-                    return r;
-                }
+        struct Call<'a, T>(
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 5usize>,
+        );
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
+        for Call<'_, T> {
+            type Scalar = T;
+            type Out = ::dyngen::nalgebra::SVector<T, 2usize>;
+            #[inline(always)]
+            fn run<C: ::dyngen::cpu::Cpu>(
+                self,
+                cpu: C,
+            ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+                let Call(q, a) = self;
+                Planar2R::__gravity(cpu, q, a)
             }
         }
-        Self::__gravity(::dyngen::cpu::Baseline, q, a)
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )] return ::dyngen::cpu::dispatch(Call(q, a));
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    not(all(target_feature = "avx2", target_feature = "fma"))
+                )
+            )
+        )] return Self::__gravity(::dyngen::cpu::Baseline, q, a);
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -529,37 +538,44 @@ impl Planar2R {
                 not(all(target_feature = "avx2", target_feature = "fma"))
             )
         )]
-        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-            use ::core::any::Any;
-            if let (Some(q), Some(qd), Some(a)) = (
-                (q as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (qd as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (a as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
-            ) {
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn fused(
-                    cpu: ::dyngen::cpu::AvxFma,
-                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
-                ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
-                    Planar2R::__nonlinear_effects(cpu, q, qd, a)
-                }
-                let mut out: Option<::dyngen::nalgebra::SVector<T, 2usize>> = None;
-                if let Some(slot) = (&mut out as &mut dyn Any)
-                    .downcast_mut::<Option<::dyngen::nalgebra::SVector<f64, 2usize>>>()
-                {
-                    *slot = Some(unsafe { fused(cpu, q, qd, a) });
-                }
-                if let Some(r) = out {
-                    return r;
-                }
+        struct Call<'a, T>(
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 5usize>,
+        );
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
+        for Call<'_, T> {
+            type Scalar = T;
+            type Out = ::dyngen::nalgebra::SVector<T, 2usize>;
+            #[inline(always)]
+            fn run<C: ::dyngen::cpu::Cpu>(
+                self,
+                cpu: C,
+            ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+                let Call(q, qd, a) = self;
+                Planar2R::__nonlinear_effects(cpu, q, qd, a)
             }
         }
-        Self::__nonlinear_effects(::dyngen::cpu::Baseline, q, qd, a)
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )] return ::dyngen::cpu::dispatch(Call(q, qd, a));
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    not(all(target_feature = "avx2", target_feature = "fma"))
+                )
+            )
+        )] return Self::__nonlinear_effects(::dyngen::cpu::Baseline, q, qd, a);
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -622,40 +638,45 @@ impl Planar2R {
                 not(all(target_feature = "avx2", target_feature = "fma"))
             )
         )]
-        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-            use ::core::any::Any;
-            if let (Some(q), Some(qd), Some(qdd), Some(a)) = (
-                (q as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (qd as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (qdd as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (a as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
-            ) {
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn fused(
-                    cpu: ::dyngen::cpu::AvxFma,
-                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    qdd: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
-                ) -> ::dyngen::nalgebra::SVector<f64, 2usize> {
-                    Planar2R::__inverse_dynamics(cpu, q, qd, qdd, a)
-                }
-                let mut out: Option<::dyngen::nalgebra::SVector<T, 2usize>> = None;
-                if let Some(slot) = (&mut out as &mut dyn Any)
-                    .downcast_mut::<Option<::dyngen::nalgebra::SVector<f64, 2usize>>>()
-                {
-                    *slot = Some(unsafe { fused(cpu, q, qd, qdd, a) });
-                }
-                if let Some(r) = out {
-                    return r;
-                }
+        struct Call<'a, T>(
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 5usize>,
+        );
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
+        for Call<'_, T> {
+            type Scalar = T;
+            type Out = ::dyngen::nalgebra::SVector<T, 2usize>;
+            #[inline(always)]
+            fn run<C: ::dyngen::cpu::Cpu>(
+                self,
+                cpu: C,
+            ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
+                let Call(q, qd, qdd, a) = self;
+                Planar2R::__inverse_dynamics(cpu, q, qd, qdd, a)
             }
         }
-        Self::__inverse_dynamics(::dyngen::cpu::Baseline, q, qd, qdd, a)
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )] return ::dyngen::cpu::dispatch(Call(q, qd, qdd, a));
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    not(all(target_feature = "avx2", target_feature = "fma"))
+                )
+            )
+        )] return Self::__inverse_dynamics(::dyngen::cpu::Baseline, q, qd, qdd, a);
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -840,34 +861,40 @@ impl Planar2R {
                 not(all(target_feature = "avx2", target_feature = "fma"))
             )
         )]
-        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-            use ::core::any::Any;
-            if let (Some(q), Some(a)) = (
-                (q as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (a as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
-            ) {
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn fused(
-                    cpu: ::dyngen::cpu::AvxFma,
-                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
-                ) -> f64 {
-                    Planar2R::__potential_energy(cpu, q, a)
-                }
-                let mut out: Option<T> = None;
-                if let Some(slot) = (&mut out as &mut dyn Any)
-                    .downcast_mut::<Option<f64>>()
-                {
-                    *slot = Some(unsafe { fused(cpu, q, a) });
-                }
-                if let Some(r) = out {
-                    return r;
-                }
+        struct Call<'a, T>(
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 5usize>,
+        );
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
+        for Call<'_, T> {
+            type Scalar = T;
+            type Out = T;
+            #[inline(always)]
+            fn run<C: ::dyngen::cpu::Cpu>(self, cpu: C) -> T {
+                let Call(q, a) = self;
+                Planar2R::__potential_energy(cpu, q, a)
             }
         }
-        Self::__potential_energy(::dyngen::cpu::Baseline, q, a)
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )] return ::dyngen::cpu::dispatch(Call(q, a));
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    not(all(target_feature = "avx2", target_feature = "fma"))
+                )
+            )
+        )] return Self::__potential_energy(::dyngen::cpu::Baseline, q, a);
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -900,39 +927,44 @@ impl Planar2R {
                 not(all(target_feature = "avx2", target_feature = "fma"))
             )
         )]
-        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-            use ::core::any::Any;
-            if let (Some(q), Some(qd), Some(qdd)) = (
-                (q as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (qd as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (qdd as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-            ) {
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn fused(
-                    cpu: ::dyngen::cpu::AvxFma,
-                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    qdd: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                ) -> ::dyngen::nalgebra::SMatrix<f64, 2usize, 5usize> {
-                    Planar2R::__regressor(cpu, q, qd, qdd)
-                }
-                let mut out: Option<::dyngen::nalgebra::SMatrix<T, 2usize, 5usize>> = None;
-                if let Some(slot) = (&mut out as &mut dyn Any)
-                    .downcast_mut::<
-                        Option<::dyngen::nalgebra::SMatrix<f64, 2usize, 5usize>>,
-                    >()
-                {
-                    *slot = Some(unsafe { fused(cpu, q, qd, qdd) });
-                }
-                if let Some(r) = out {
-                    return r;
-                }
+        struct Call<'a, T>(
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+        );
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
+        for Call<'_, T> {
+            type Scalar = T;
+            type Out = ::dyngen::nalgebra::SMatrix<T, 2usize, 5usize>;
+            #[inline(always)]
+            fn run<C: ::dyngen::cpu::Cpu>(
+                self,
+                cpu: C,
+            ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 5usize> {
+                let Call(q, qd, qdd) = self;
+                Planar2R::__regressor(cpu, q, qd, qdd)
             }
         }
-        Self::__regressor(::dyngen::cpu::Baseline, q, qd, qdd)
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )] return ::dyngen::cpu::dispatch(Call(q, qd, qdd));
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    not(all(target_feature = "avx2", target_feature = "fma"))
+                )
+            )
+        )] return Self::__regressor(::dyngen::cpu::Baseline, q, qd, qdd);
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -1012,55 +1044,51 @@ impl Planar2R {
                 not(all(target_feature = "avx2", target_feature = "fma"))
             )
         )]
-        if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-            use ::core::any::Any;
-            if let (Some(q), Some(qd), Some(tau), Some(a)) = (
-                (q as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (qd as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (tau as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 2usize>>(),
-                (a as &dyn Any)
-                    .downcast_ref::<::dyngen::nalgebra::SVector<f64, 5usize>>(),
-            ) {
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn fused(
-                    cpu: ::dyngen::cpu::AvxFma,
-                    q: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    qd: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    tau: &::dyngen::nalgebra::SVector<f64, 2usize>,
-                    a: &::dyngen::nalgebra::SVector<f64, 5usize>,
-                ) -> ::core::result::Result<
-                    ::dyngen::nalgebra::SVector<f64, 2usize>,
-                    ::dyngen::NotPositiveDefinite,
-                > {
-                    Planar2R::__forward_dynamics(cpu, q, qd, tau, a)
-                }
-                let mut out: Option<
-                    ::core::result::Result<
-                        ::dyngen::nalgebra::SVector<T, 2usize>,
-                        ::dyngen::NotPositiveDefinite,
-                    >,
-                > = None;
-                if let Some(slot) = (&mut out as &mut dyn Any)
-                    .downcast_mut::<
-                        Option<
-                            ::core::result::Result<
-                                ::dyngen::nalgebra::SVector<f64, 2usize>,
-                                ::dyngen::NotPositiveDefinite,
-                            >,
-                        >,
-                    >()
-                {
-                    *slot = Some(unsafe { fused(cpu, q, qd, tau, a) });
-                }
-                if let Some(r) = out {
-                    return r;
-                }
+        struct Call<'a, T>(
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 2usize>,
+            &'a ::dyngen::nalgebra::SVector<T, 5usize>,
+        );
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )]
+        impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
+        for Call<'_, T> {
+            type Scalar = T;
+            type Out = ::core::result::Result<
+                ::dyngen::nalgebra::SVector<T, 2usize>,
+                ::dyngen::NotPositiveDefinite,
+            >;
+            #[inline(always)]
+            fn run<C: ::dyngen::cpu::Cpu>(
+                self,
+                cpu: C,
+            ) -> ::core::result::Result<
+                ::dyngen::nalgebra::SVector<T, 2usize>,
+                ::dyngen::NotPositiveDefinite,
+            > {
+                let Call(q, qd, tau, a) = self;
+                Planar2R::__forward_dynamics(cpu, q, qd, tau, a)
             }
         }
-        Self::__forward_dynamics(::dyngen::cpu::Baseline, q, qd, tau, a)
+        #[cfg(
+            all(
+                target_arch = "x86_64",
+                not(all(target_feature = "avx2", target_feature = "fma"))
+            )
+        )] return ::dyngen::cpu::dispatch(Call(q, qd, tau, a));
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    not(all(target_feature = "avx2", target_feature = "fma"))
+                )
+            )
+        )] return Self::__forward_dynamics(::dyngen::cpu::Baseline, q, qd, tau, a);
     }
     #[doc(hidden)]
     #[inline(always)]

@@ -88,6 +88,43 @@ impl AvxFma {
     }
 }
 
+/// One call of a generated function, for [`dispatch`]: its arguments, and its body
+/// run with a given [`Cpu`]. The generated code implements it (with `run` always
+/// inlined) for a struct of the arguments, so that the body is compiled inside
+/// [`dispatch`]'s AVX2 and FMA function and needs no `unsafe` of its own.
+pub trait Body {
+    /// The scalar of the arguments (only `f64` takes the AVX2 and FMA copy).
+    type Scalar: 'static;
+    /// The function's result.
+    type Out;
+    /// The body, with `cpu`'s multiply–adds and sin/cos.
+    fn run<C: Cpu>(self, cpu: C) -> Self::Out;
+}
+
+/// `body.run(AvxFma)` inside a function compiled for AVX2 and FMA when the scalar is
+/// `f64` and [`AvxFma::detect`] finds them (x86_64 only), else `body.run(Baseline)`.
+#[inline(always)]
+pub fn dispatch<B: Body>(body: B) -> B::Out {
+    #[cfg(target_arch = "x86_64")]
+    if core::any::TypeId::of::<B::Scalar>() == core::any::TypeId::of::<f64>() {
+        if let Some(cpu) = AvxFma::detect() {
+            // SAFETY: `detect` found AVX2 and FMA on this CPU.
+            return unsafe { run_avx_fma(body, cpu) };
+        }
+    }
+    body.run(Baseline)
+}
+
+/// `body.run(cpu)` compiled for AVX2 and FMA (the body, always inlined, with it).
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA (which a value of `AvxFma` proves).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn run_avx_fma<B: Body>(body: B, cpu: AvxFma) -> B::Out {
+    body.run(cpu)
+}
+
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 #[inline]
 fn detected() -> bool {
@@ -168,6 +205,33 @@ mod tests {
         let q = [0.3, -1.7, 2.9, 4.4, -0.2];
         let (s, c) = Baseline.sin_cos_all(q);
         assert_eq!((s, c), crate::trig::sin_cos_all(q));
+    }
+
+    /// `dispatch` runs the body with the detected form for `f64` (one rounding) and
+    /// with `Baseline` otherwise, and for other scalars always with `Baseline`.
+    #[test]
+    fn dispatch_picks_the_form() {
+        struct Probe<T>(T, T);
+        impl<T: RealField + Copy + 'static> Body for Probe<T> {
+            type Scalar = T;
+            type Out = T;
+            #[inline(always)]
+            fn run<C: Cpu>(self, cpu: C) -> T {
+                cpu.mul_sub(self.0, self.0, self.1)
+            }
+        }
+        let x = 1.0 + 2f64.powi(-30);
+        let r = dispatch(Probe(x, 1.0 + 2f64.powi(-29)));
+        if AvxFma::detect().is_some() {
+            assert_eq!(r, 2f64.powi(-60));
+        } else {
+            assert_eq!(r, crate::fma::mul_sub(x, x, 1.0 + 2f64.powi(-29)));
+        }
+        let y = 1.0f32 + 2f32.powi(-12);
+        assert_eq!(
+            dispatch(Probe(y, 1.0 + 2f32.powi(-11))),
+            y * y - (1.0 + 2f32.powi(-11))
+        );
     }
 
     /// Detection agrees with the CPU (unless `DYNGEN_CPU=baseline` turned it off), and

@@ -36,6 +36,9 @@
 //! let q = dyngen::nalgebra::SVector::<f64, 1>::new(0.3);
 //! assert!((Slider::gravity(&q, &a)[0] - 2.0 * 9.81).abs() < 1e-12);
 //! ```
+// The generated code needs no `unsafe` (its run-time AVX2 and FMA copies go through
+// `dyngen::cpu::dispatch`), so crates that forbid it can use the macro.
+#![forbid(unsafe_code)]
 
 pub mod anthropomorphic;
 pub mod cylindrical;

@@ -1559,10 +1559,11 @@ fn worth_dispatching(body: &TokenStream) -> bool {
 
 /// One generated function over any scalar `T`. `__name` holds the body, which takes
 /// its multiply–adds and sin/cos from a `cpu: C` value (`dyngen::cpu`); `name` runs it
-/// with `AvxFma` inside a function compiled for AVX2 and FMA when `T` is `f64`, the
-/// build's target lacks them (a baseline x86_64 build), the CPU has them and the body
-/// is [`worth_dispatching`] (or `inherit`: it calls a function that is), and with
-/// `Baseline` otherwise. Returns the tokens and whether there is such a copy. The result reaches the `T` return type through `Any` (`T` is
+/// through `dyngen::cpu::dispatch` (so with `AvxFma` inside a function compiled for
+/// AVX2 and FMA when `T` is `f64` and the CPU has them) where the build's target lacks
+/// them (a baseline x86_64 build) and the body is [`worth_dispatching`] (or `inherit`:
+/// it calls a function that is), and with `Baseline` otherwise. Returns the tokens and
+/// whether there is such a copy. The result reaches the `T` return type through `Any` (`T` is
 /// `f64` there).
 fn dispatched(
     model: &Ident,
@@ -1573,44 +1574,43 @@ fn dispatched(
     body: &TokenStream,
     inherit: bool,
 ) -> (TokenStream, bool) {
-    let (t, f64t) = (quote!(T), quote!(f64));
+    let t = quote!(T);
     let name_id = format_ident!("{}", name);
     let inner = format_ident!("__{}", name);
     let ids: Vec<Ident> = args.iter().map(|(a, _)| format_ident!("{}", a)).collect();
     let tys: Vec<TokenStream> = args.iter().map(|(_, ty)| ty(&t)).collect();
-    let ftys: Vec<TokenStream> = args.iter().map(|(_, ty)| ty(&f64t)).collect();
-    let (rt, rf) = (ret(&t), ret(&f64t));
+    let rt = ret(&t);
     let bound = quote!(::dyngen::nalgebra::RealField + Copy + 'static);
     let worth = inherit || worth_dispatching(body);
-    let dispatch = worth.then(|| {
+    let call = if worth {
+        // A struct of the arguments whose `Body::run` is the body: `dispatch` runs it
+        // inside its AVX2 and FMA function, so the generated code has no `unsafe`.
         quote! {
             #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
-            if let Some(cpu) = ::dyngen::cpu::AvxFma::detect() {
-                use ::core::any::Any;
-                if let (#(Some(#ids),)*) = (#((#ids as &dyn Any).downcast_ref::<#ftys>(),)*) {
-                    #[target_feature(enable = "avx2,fma")]
-                    unsafe fn fused(cpu: ::dyngen::cpu::AvxFma, #(#ids: &#ftys),*) -> #rf {
-                        #model::#inner(cpu, #(#ids),*)
-                    }
-                    // The result written straight into a slot of the return type.
-                    let mut out: Option<#rt> = None;
-                    if let Some(slot) = (&mut out as &mut dyn Any).downcast_mut::<Option<#rf>>() {
-                        // SAFETY: `detect` found AVX2 and FMA on this CPU.
-                        *slot = Some(unsafe { fused(cpu, #(#ids),*) });
-                    }
-                    if let Some(r) = out {
-                        return r;
-                    }
+            struct Call<'a, T>(#(&'a #tys),*);
+            #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
+            impl<T: #bound> ::dyngen::cpu::Body for Call<'_, T> {
+                type Scalar = T;
+                type Out = #rt;
+                #[inline(always)]
+                fn run<C: ::dyngen::cpu::Cpu>(self, cpu: C) -> #rt {
+                    let Call(#(#ids),*) = self;
+                    #model::#inner(cpu, #(#ids),*)
                 }
             }
+            #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
+            return ::dyngen::cpu::dispatch(Call(#(#ids),*));
+            #[cfg(not(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma")))))]
+            return Self::#inner(::dyngen::cpu::Baseline, #(#ids),*);
         }
-    });
+    } else {
+        quote!(Self::#inner(::dyngen::cpu::Baseline, #(#ids),*))
+    };
     let tokens = quote! {
         #[doc = #doc]
         #[inline]
         pub fn #name_id<T: #bound>(#(#ids: &#tys),*) -> #rt {
-            #dispatch
-            Self::#inner(::dyngen::cpu::Baseline, #(#ids),*)
+            #call
         }
         #[doc(hidden)]
         #[inline(always)]
