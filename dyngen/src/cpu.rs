@@ -125,23 +125,33 @@ unsafe fn run_avx_fma<B: Body>(body: B, cpu: AvxFma) -> B::Out {
     body.run(cpu)
 }
 
+/// What [`detected`] found: 0 not asked yet, 1 no, 2 yes.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
-#[inline]
+static STATE: core::sync::atomic::AtomicU8 = core::sync::atomic::AtomicU8::new(0);
+
+// The load inlined into every call; the first question out of line.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[inline(always)]
 fn detected() -> bool {
-    use core::sync::atomic::{AtomicU8, Ordering};
-    /// 0: not asked yet; 1: no; 2: yes.
-    static STATE: AtomicU8 = AtomicU8::new(0);
-    match STATE.load(Ordering::Relaxed) {
-        0 => {
-            let off = std::env::var_os("DYNGEN_CPU").is_some_and(|v| v == "baseline");
-            let yes = !off
-                && std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma");
-            STATE.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
-            yes
-        }
+    match STATE.load(core::sync::atomic::Ordering::Relaxed) {
+        0 => ask(),
         s => s == 2,
     }
+}
+
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cold]
+#[inline(never)]
+fn ask() -> bool {
+    let off = std::env::var_os("DYNGEN_CPU").is_some_and(|v| v == "baseline");
+    let yes = !off
+        && std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma");
+    STATE.store(
+        if yes { 2 } else { 1 },
+        core::sync::atomic::Ordering::Relaxed,
+    );
+    yes
 }
 
 #[cfg(not(all(feature = "std", target_arch = "x86_64")))]

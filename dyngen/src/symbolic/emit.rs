@@ -314,7 +314,7 @@ fn matrix(n: usize, entries: &[TokenStream]) -> TokenStream {
 fn ldlt_solve(n: usize, m: &[TokenStream], b: &[TokenStream]) -> TokenStream {
     let id = |name: &str, i: usize, j: usize| format_ident!("{}{}_{}", name, i, j);
     let one = |name: &str, i: usize| format_ident!("{}{}", name, i);
-    // acc − Σ x·y over the pairs, fused where the target has FMA.
+    // acc − Σ x·y over the pairs, fused where the target (or, at run time, the CPU) has FMA.
     let minus = |acc: TokenStream, pairs: Vec<(Ident, Ident)>| {
         pairs
             .into_iter()
@@ -1513,7 +1513,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     }
 }
 
-/// A type in generated code, for a given scalar (`T` or `f64`).
+/// A type in generated code, for a given scalar.
 type Ty<'a> = &'a dyn Fn(&TokenStream) -> TokenStream;
 
 /// Fewest multiply–adds for which a body without `sin_cos_all` is dispatched.
@@ -1563,8 +1563,7 @@ fn worth_dispatching(body: &TokenStream) -> bool {
 /// AVX2 and FMA when `T` is `f64` and the CPU has them) where the build's target lacks
 /// them (a baseline x86_64 build) and the body is [`worth_dispatching`] (or `inherit`:
 /// it calls a function that is), and with `Baseline` otherwise. Returns the tokens and
-/// whether there is such a copy. The result reaches the `T` return type through `Any` (`T` is
-/// `f64` there).
+/// whether there is such a copy.
 fn dispatched(
     model: &Ident,
     name: &str,
