@@ -74,67 +74,114 @@ macro_rules! robot_tests {
             #[test]
             fn dispatched_and_baseline_agree() {
                 use dyngen::cpu::Baseline as B;
+                type V = nalgebra::SVector<f64, N>;
+                type A = nalgebra::SVector<f64, K>;
+                // Each body behind a call of its own: `__name` is always inlined, and
+                // ten of them inlined into this test took more than a thread's stack
+                // in an unoptimised build (every temporary its own slot).
+                #[inline(never)]
+                fn m(q: &V, a: &A) -> Vec<f64> {
+                    R::__mass_matrix(B, q, a).as_slice().to_vec()
+                }
+                #[inline(never)]
+                fn cm(q: &V, qd: &V, a: &A) -> Vec<f64> {
+                    R::__coriolis_matrix(B, q, qd, a).as_slice().to_vec()
+                }
+                #[inline(never)]
+                fn c(q: &V, qd: &V, a: &A) -> Vec<f64> {
+                    R::__coriolis_vector(B, q, qd, a).as_slice().to_vec()
+                }
+                #[inline(never)]
+                fn g(q: &V, a: &A) -> Vec<f64> {
+                    R::__gravity(B, q, a).as_slice().to_vec()
+                }
+                #[inline(never)]
+                fn h(q: &V, qd: &V, a: &A) -> Vec<f64> {
+                    R::__nonlinear_effects(B, q, qd, a).as_slice().to_vec()
+                }
+                #[inline(never)]
+                fn id(q: &V, qd: &V, qdd: &V, a: &A) -> V {
+                    R::__inverse_dynamics(B, q, qd, qdd, a)
+                }
+                #[inline(never)]
+                fn y(q: &V, qd: &V, qdd: &V) -> Vec<f64> {
+                    R::__regressor(B, q, qd, qdd).as_slice().to_vec()
+                }
+                #[inline(never)]
+                fn t(q: &V, qd: &V, a: &A) -> f64 {
+                    R::__kinetic_energy(B, q, qd, a)
+                }
+                #[inline(never)]
+                fn u(q: &V, a: &A) -> f64 {
+                    R::__potential_energy(B, q, a)
+                }
+                #[inline(never)]
+                fn fwd(q: &V, qd: &V, tau: &V, a: &A) -> Vec<f64> {
+                    let f = R::__forward_dynamics(B, q, qd, tau, a).expect("M positive definite");
+                    f.as_slice().to_vec()
+                }
+                fn base(q: &V, qd: &V, qdd: &V, a: &A) -> Vec<Vec<f64>> {
+                    let tau = id(q, qd, qdd, a);
+                    vec![
+                        m(q, a),
+                        cm(q, qd, a),
+                        c(q, qd, a),
+                        g(q, a),
+                        h(q, qd, a),
+                        tau.as_slice().to_vec(),
+                        y(q, qd, qdd),
+                        vec![t(q, qd, a)],
+                        vec![u(q, a)],
+                        fwd(q, qd, &tau, a),
+                    ]
+                }
+                #[inline(never)]
+                fn dispatched(q: &V, qd: &V, qdd: &V, a: &A) -> Vec<Vec<f64>> {
+                    let tau = R::inverse_dynamics(q, qd, qdd, a);
+                    let f = R::forward_dynamics(q, qd, &id(q, qd, qdd, a), a)
+                        .expect("M positive definite");
+                    vec![
+                        R::mass_matrix(q, a).as_slice().to_vec(),
+                        R::coriolis_matrix(q, qd, a).as_slice().to_vec(),
+                        R::coriolis_vector(q, qd, a).as_slice().to_vec(),
+                        R::gravity(q, a).as_slice().to_vec(),
+                        R::nonlinear_effects(q, qd, a).as_slice().to_vec(),
+                        tau.as_slice().to_vec(),
+                        R::regressor(q, qd, qdd).as_slice().to_vec(),
+                        vec![R::kinetic_energy(q, qd, a)],
+                        vec![R::potential_energy(q, a)],
+                        f.as_slice().to_vec(),
+                    ]
+                }
+                const NAMES: [&str; 10] = [
+                    "mass_matrix",
+                    "coriolis_matrix",
+                    "coriolis_vector",
+                    "gravity",
+                    "nonlinear_effects",
+                    "inverse_dynamics",
+                    "regressor",
+                    "kinetic_energy",
+                    "potential_energy",
+                    "forward_dynamics",
+                ];
                 let p = $params;
                 let model = R::model(&p);
                 let a = R::coefficients(&p);
                 let mut rng = Rng(91);
                 let (mut worst, mut differ) = (0.0f64, 0usize);
-                let mut cmp = |name: &str, x: &[f64], y: &[f64]| {
-                    let bits = x.iter().zip(y).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
-                    if R::CPU_DISPATCHED.contains(&name) {
-                        worst = worst.max(rel_err(x, y, 1e-300));
-                        differ += bits;
-                    } else {
-                        assert_eq!(bits, 0, "{name} has no copy, yet its bits differ");
-                    }
-                };
                 for _ in 0..50 {
                     let (q, qd, qdd) = random_state::<N>(&model, &mut rng, $stroke);
-                    cmp(
-                        "mass_matrix",
-                        R::mass_matrix(&q, &a).as_slice(),
-                        R::__mass_matrix(B, &q, &a).as_slice(),
-                    );
-                    cmp(
-                        "coriolis_matrix",
-                        R::coriolis_matrix(&q, &qd, &a).as_slice(),
-                        R::__coriolis_matrix(B, &q, &qd, &a).as_slice(),
-                    );
-                    cmp(
-                        "coriolis_vector",
-                        R::coriolis_vector(&q, &qd, &a).as_slice(),
-                        R::__coriolis_vector(B, &q, &qd, &a).as_slice(),
-                    );
-                    cmp("gravity", R::gravity(&q, &a).as_slice(), R::__gravity(B, &q, &a).as_slice());
-                    cmp(
-                        "nonlinear_effects",
-                        R::nonlinear_effects(&q, &qd, &a).as_slice(),
-                        R::__nonlinear_effects(B, &q, &qd, &a).as_slice(),
-                    );
-                    cmp(
-                        "inverse_dynamics",
-                        R::inverse_dynamics(&q, &qd, &qdd, &a).as_slice(),
-                        R::__inverse_dynamics(B, &q, &qd, &qdd, &a).as_slice(),
-                    );
-                    cmp(
-                        "regressor",
-                        R::regressor(&q, &qd, &qdd).as_slice(),
-                        R::__regressor(B, &q, &qd, &qdd).as_slice(),
-                    );
-                    cmp(
-                        "kinetic_energy",
-                        &[R::kinetic_energy(&q, &qd, &a)],
-                        &[R::__kinetic_energy(B, &q, &qd, &a)],
-                    );
-                    cmp(
-                        "potential_energy",
-                        &[R::potential_energy(&q, &a)],
-                        &[R::__potential_energy(B, &q, &a)],
-                    );
-                    let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
-                    let f = R::forward_dynamics(&q, &qd, &tau, &a).expect("M positive definite");
-                    let fb = R::__forward_dynamics(B, &q, &qd, &tau, &a).expect("M positive definite");
-                    cmp("forward_dynamics", f.as_slice(), fb.as_slice());
+                    let (x, y) = (dispatched(&q, &qd, &qdd, &a), base(&q, &qd, &qdd, &a));
+                    for ((name, x), y) in NAMES.iter().zip(&x).zip(&y) {
+                        let bits = x.iter().zip(y).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+                        if R::CPU_DISPATCHED.contains(name) {
+                            worst = worst.max(rel_err(x, y, 1e-300));
+                            differ += bits;
+                        } else {
+                            assert_eq!(bits, 0, "{name} has no copy, yet its bits differ");
+                        }
+                    }
                 }
                 let fused = dyngen::cpu::AvxFma::detect().is_some()
                     && cfg!(all(target_arch = "x86_64", not(target_feature = "fma")))
