@@ -3,10 +3,11 @@
 //! Every generated function that takes `f64` (M, C, c, g, τ, the nonlinear effects,
 //! the energies, the regressor, forward dynamics) has its body written once, over a
 //! [`Cpu`] value through which it takes fused multiply–adds and sin/cos. A build for
-//! the x86_64 baseline (no `-C target-cpu`, so SSE2 and no FMA) compiles that body
-//! twice: with [`Baseline`], and inside a function compiled for AVX2 and FMA with
-//! [`AvxFma`]; each call takes the second when [`AvxFma::detect`] finds both on the
-//! CPU it runs on (every x86_64 CPU since 2013–2015). A build whose target already has
+//! the x86_64 baseline (no `-C target-cpu`, so SSE2 and no FMA) compiles the bodies
+//! that gain from it (the generated `CPU_DISPATCHED` lists them) twice: with
+//! [`Baseline`], and through [`dispatch`] inside a function compiled for AVX2 and FMA
+//! with [`AvxFma`]; each call takes the second when [`AvxFma::detect`] finds both on
+//! the CPU it runs on (every x86_64 CPU since 2013–2015). A build whose target already has
 //! AVX2 and FMA (`-C target-cpu=native` on such a machine, `x86-64-v3`), any other
 //! architecture, and any scalar other than `f64` use [`Baseline`] alone, which is then
 //! whatever that target has.
