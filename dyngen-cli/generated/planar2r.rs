@@ -458,22 +458,10 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         struct Call<'a, T>(
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 5usize>,
         );
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
         for Call<'_, T> {
             type Scalar = T;
@@ -487,20 +475,7 @@ impl Planar2R {
                 Planar2R::__gravity(cpu, q, a)
             }
         }
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )] return ::dyngen::cpu::dispatch(Call(q, a));
-        #[cfg(
-            not(
-                all(
-                    target_arch = "x86_64",
-                    not(all(target_feature = "avx2", target_feature = "fma"))
-                )
-            )
-        )] return Self::__gravity(::dyngen::cpu::Baseline, q, a);
+        ::dyngen::cpu::dispatch(Call(q, a))
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -532,23 +507,11 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         struct Call<'a, T>(
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 5usize>,
         );
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
         for Call<'_, T> {
             type Scalar = T;
@@ -562,20 +525,7 @@ impl Planar2R {
                 Planar2R::__nonlinear_effects(cpu, q, qd, a)
             }
         }
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )] return ::dyngen::cpu::dispatch(Call(q, qd, a));
-        #[cfg(
-            not(
-                all(
-                    target_arch = "x86_64",
-                    not(all(target_feature = "avx2", target_feature = "fma"))
-                )
-            )
-        )] return Self::__nonlinear_effects(::dyngen::cpu::Baseline, q, qd, a);
+        ::dyngen::cpu::dispatch(Call(q, qd, a))
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -632,24 +582,12 @@ impl Planar2R {
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> ::dyngen::nalgebra::SVector<T, 2usize> {
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         struct Call<'a, T>(
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 5usize>,
         );
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
         for Call<'_, T> {
             type Scalar = T;
@@ -663,20 +601,7 @@ impl Planar2R {
                 Planar2R::__inverse_dynamics(cpu, q, qd, qdd, a)
             }
         }
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )] return ::dyngen::cpu::dispatch(Call(q, qd, qdd, a));
-        #[cfg(
-            not(
-                all(
-                    target_arch = "x86_64",
-                    not(all(target_feature = "avx2", target_feature = "fma"))
-                )
-            )
-        )] return Self::__inverse_dynamics(::dyngen::cpu::Baseline, q, qd, qdd, a);
+        ::dyngen::cpu::dispatch(Call(q, qd, qdd, a))
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -855,22 +780,10 @@ impl Planar2R {
         q: &::dyngen::nalgebra::SVector<T, 2usize>,
         a: &::dyngen::nalgebra::SVector<T, 5usize>,
     ) -> T {
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         struct Call<'a, T>(
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 5usize>,
         );
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
         for Call<'_, T> {
             type Scalar = T;
@@ -881,20 +794,7 @@ impl Planar2R {
                 Planar2R::__potential_energy(cpu, q, a)
             }
         }
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )] return ::dyngen::cpu::dispatch(Call(q, a));
-        #[cfg(
-            not(
-                all(
-                    target_arch = "x86_64",
-                    not(all(target_feature = "avx2", target_feature = "fma"))
-                )
-            )
-        )] return Self::__potential_energy(::dyngen::cpu::Baseline, q, a);
+        ::dyngen::cpu::dispatch(Call(q, a))
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -921,23 +821,11 @@ impl Planar2R {
         qd: &::dyngen::nalgebra::SVector<T, 2usize>,
         qdd: &::dyngen::nalgebra::SVector<T, 2usize>,
     ) -> ::dyngen::nalgebra::SMatrix<T, 2usize, 5usize> {
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         struct Call<'a, T>(
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
         );
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
         for Call<'_, T> {
             type Scalar = T;
@@ -951,20 +839,7 @@ impl Planar2R {
                 Planar2R::__regressor(cpu, q, qd, qdd)
             }
         }
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )] return ::dyngen::cpu::dispatch(Call(q, qd, qdd));
-        #[cfg(
-            not(
-                all(
-                    target_arch = "x86_64",
-                    not(all(target_feature = "avx2", target_feature = "fma"))
-                )
-            )
-        )] return Self::__regressor(::dyngen::cpu::Baseline, q, qd, qdd);
+        ::dyngen::cpu::dispatch(Call(q, qd, qdd))
     }
     #[doc(hidden)]
     #[inline(always)]
@@ -1038,24 +913,12 @@ impl Planar2R {
         ::dyngen::nalgebra::SVector<T, 2usize>,
         ::dyngen::NotPositiveDefinite,
     > {
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         struct Call<'a, T>(
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 2usize>,
             &'a ::dyngen::nalgebra::SVector<T, 5usize>,
         );
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )]
         impl<T: ::dyngen::nalgebra::RealField + Copy + 'static> ::dyngen::cpu::Body
         for Call<'_, T> {
             type Scalar = T;
@@ -1075,20 +938,7 @@ impl Planar2R {
                 Planar2R::__forward_dynamics(cpu, q, qd, tau, a)
             }
         }
-        #[cfg(
-            all(
-                target_arch = "x86_64",
-                not(all(target_feature = "avx2", target_feature = "fma"))
-            )
-        )] return ::dyngen::cpu::dispatch(Call(q, qd, tau, a));
-        #[cfg(
-            not(
-                all(
-                    target_arch = "x86_64",
-                    not(all(target_feature = "avx2", target_feature = "fma"))
-                )
-            )
-        )] return Self::__forward_dynamics(::dyngen::cpu::Baseline, q, qd, tau, a);
+        ::dyngen::cpu::dispatch(Call(q, qd, tau, a))
     }
     #[doc(hidden)]
     #[inline(always)]

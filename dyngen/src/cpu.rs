@@ -102,11 +102,16 @@ pub trait Body {
     fn run<C: Cpu>(self, cpu: C) -> Self::Out;
 }
 
-/// `body.run(AvxFma)` inside a function compiled for AVX2 and FMA when the scalar is
-/// `f64` and [`AvxFma::detect`] finds them (x86_64 only), else `body.run(Baseline)`.
+/// `body.run(AvxFma)` inside a function compiled for AVX2 and FMA when the build's
+/// target lacks them (an x86_64 baseline build), the scalar is `f64` and
+/// [`AvxFma::detect`] finds them; else `body.run(Baseline)`, inlined (where the target
+/// has AVX2 and FMA, `Baseline` already uses them).
 #[inline(always)]
 pub fn dispatch<B: Body>(body: B) -> B::Out {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(
+        target_arch = "x86_64",
+        not(all(target_feature = "avx2", target_feature = "fma"))
+    ))]
     if core::any::TypeId::of::<B::Scalar>() == core::any::TypeId::of::<f64>() {
         if let Some(cpu) = AvxFma::detect() {
             // SAFETY: `detect` found AVX2 and FMA on this CPU.
@@ -120,7 +125,10 @@ pub fn dispatch<B: Body>(body: B) -> B::Out {
 ///
 /// # Safety
 /// The CPU must have AVX2 and FMA (which a value of `AvxFma` proves).
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(
+    target_arch = "x86_64",
+    not(all(target_feature = "avx2", target_feature = "fma"))
+))]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn run_avx_fma<B: Body>(body: B, cpu: AvxFma) -> B::Out {
     body.run(cpu)
@@ -161,38 +169,19 @@ fn detected() -> bool {
     false
 }
 
-/// p·q + c with one rounding for `f64`, `None` for other scalars.
-#[inline(always)]
-fn fused<T: RealField + Copy + 'static>(p: T, q: T, c: T) -> Option<T> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use core::any::Any;
-        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
-        let f = |x: &T| (x as &dyn Any).downcast_ref::<f64>().copied();
-        let (p, q, c) = (f(&p)?, f(&q)?, f(&c)?);
-        // SAFETY: only `AvxFma` calls this, and a value of it means the CPU has FMA.
-        let r = unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(p), _mm_set_sd(q), _mm_set_sd(c))) };
-        Some(T::from_subset(&r))
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (p, q, c);
-        None
-    }
-}
-
 impl Cpu for AvxFma {
+    // SAFETY (all four): a value of `AvxFma` means the CPU has AVX2 and FMA.
     #[inline(always)]
     fn mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
-        fused(p, q, c).unwrap_or_else(|| p * q + c)
+        unsafe { crate::fma::mul_add_with::<T, true>(p, q, c) }
     }
     #[inline(always)]
     fn mul_sub<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
-        fused(p, q, -c).unwrap_or_else(|| p * q - c)
+        unsafe { crate::fma::mul_sub_with::<T, true>(p, q, c) }
     }
     #[inline(always)]
     fn neg_mul_add<T: RealField + Copy + 'static>(self, p: T, q: T, c: T) -> T {
-        fused(-p, q, c).unwrap_or_else(|| c - p * q)
+        unsafe { crate::fma::neg_mul_add_with::<T, true>(p, q, c) }
     }
     #[inline(always)]
     fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(

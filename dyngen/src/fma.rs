@@ -8,40 +8,90 @@
 
 use nalgebra::RealField;
 
-#[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+/// Whether the build's target has FMA.
+const BUILD_FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+
+/// p·q + c with one rounding where `FUSED` and the scalar is `f64`, `None` otherwise.
+///
+/// # Safety
+/// With `FUSED` the CPU must have FMA.
 #[inline(always)]
-fn fused<T: RealField + Copy + 'static>(p: T, q: T, c: T) -> Option<T> {
-    use core::any::Any;
-    let f = |x: &T| (x as &dyn Any).downcast_ref::<f64>().copied();
-    let (p, q, c) = (f(&p)?, f(&q)?, f(&c)?);
-    use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
-    // SAFETY: this is built only for targets with FMA.
-    let r = unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(p), _mm_set_sd(q), _mm_set_sd(c))) };
-    Some(T::from_subset(&r))
+unsafe fn fused<T: RealField + Copy + 'static, const FUSED: bool>(p: T, q: T, c: T) -> Option<T> {
+    #[cfg(target_arch = "x86_64")]
+    if FUSED {
+        use core::any::Any;
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+        let f = |x: &T| (x as &dyn Any).downcast_ref::<f64>().copied();
+        let (p, q, c) = (f(&p)?, f(&q)?, f(&c)?);
+        // SAFETY: the caller's promise.
+        let r = unsafe { _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(p), _mm_set_sd(q), _mm_set_sd(c))) };
+        return Some(T::from_subset(&r));
+    }
+    let _ = (p, q, c);
+    None
 }
 
-#[cfg(not(all(target_arch = "x86_64", target_feature = "fma")))]
+/// p·q + c, fused where `FUSED` ([`mul_add`] with the build's choice).
+///
+/// # Safety
+/// As [`fused`].
 #[inline(always)]
-fn fused<T: RealField + Copy + 'static>(_: T, _: T, _: T) -> Option<T> {
-    None
+pub(crate) unsafe fn mul_add_with<T: RealField + Copy + 'static, const FUSED: bool>(
+    p: T,
+    q: T,
+    c: T,
+) -> T {
+    // SAFETY: the caller's promise.
+    unsafe { fused::<T, FUSED>(p, q, c) }.unwrap_or_else(|| p * q + c)
+}
+
+/// p·q − c, fused where `FUSED`.
+///
+/// # Safety
+/// As [`fused`].
+#[inline(always)]
+pub(crate) unsafe fn mul_sub_with<T: RealField + Copy + 'static, const FUSED: bool>(
+    p: T,
+    q: T,
+    c: T,
+) -> T {
+    // SAFETY: the caller's promise.
+    unsafe { fused::<T, FUSED>(p, q, -c) }.unwrap_or_else(|| p * q - c)
+}
+
+/// c − p·q, fused where `FUSED`.
+///
+/// # Safety
+/// As [`fused`].
+#[inline(always)]
+pub(crate) unsafe fn neg_mul_add_with<T: RealField + Copy + 'static, const FUSED: bool>(
+    p: T,
+    q: T,
+    c: T,
+) -> T {
+    // SAFETY: the caller's promise.
+    unsafe { fused::<T, FUSED>(-p, q, c) }.unwrap_or_else(|| c - p * q)
 }
 
 /// p·q + c.
 #[inline(always)]
 pub fn mul_add<T: RealField + Copy + 'static>(p: T, q: T, c: T) -> T {
-    fused(p, q, c).unwrap_or_else(|| p * q + c)
+    // SAFETY: fused only where the build's target has FMA.
+    unsafe { mul_add_with::<T, BUILD_FUSED>(p, q, c) }
 }
 
 /// p·q − c.
 #[inline(always)]
 pub fn mul_sub<T: RealField + Copy + 'static>(p: T, q: T, c: T) -> T {
-    fused(p, q, -c).unwrap_or_else(|| p * q - c)
+    // SAFETY: as in `mul_add`.
+    unsafe { mul_sub_with::<T, BUILD_FUSED>(p, q, c) }
 }
 
 /// c − p·q.
 #[inline(always)]
 pub fn neg_mul_add<T: RealField + Copy + 'static>(p: T, q: T, c: T) -> T {
-    fused(-p, q, c).unwrap_or_else(|| c - p * q)
+    // SAFETY: as in `mul_add`.
+    unsafe { neg_mul_add_with::<T, BUILD_FUSED>(p, q, c) }
 }
 
 #[cfg(test)]

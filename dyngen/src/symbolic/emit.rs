@@ -1559,10 +1559,10 @@ fn worth_dispatching(body: &TokenStream) -> bool {
 
 /// One generated function over any scalar `T`. `__name` holds the body, which takes
 /// its multiply–adds and sin/cos from a `cpu: C` value (`dyngen::cpu`); `name` runs it
-/// through `dyngen::cpu::dispatch` (so with `AvxFma` inside a function compiled for
-/// AVX2 and FMA when `T` is `f64` and the CPU has them) where the build's target lacks
-/// them (a baseline x86_64 build) and the body is [`worth_dispatching`] (or `inherit`:
-/// it calls a function that is), and with `Baseline` otherwise. Returns the tokens and
+/// through `dyngen::cpu::dispatch` where the body is [`worth_dispatching`] (or
+/// `inherit`: it calls a function that is), so with `AvxFma` inside a function compiled
+/// for AVX2 and FMA when the build's target lacks them, `T` is `f64` and the CPU has
+/// them, and with `Baseline` otherwise. Returns the tokens and
 /// whether there is such a copy.
 fn dispatched(
     model: &Ident,
@@ -1585,9 +1585,7 @@ fn dispatched(
         // A struct of the arguments whose `Body::run` is the body: `dispatch` runs it
         // inside its AVX2 and FMA function, so the generated code has no `unsafe`.
         quote! {
-            #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
             struct Call<'a, T>(#(&'a #tys),*);
-            #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
             impl<T: #bound> ::dyngen::cpu::Body for Call<'_, T> {
                 type Scalar = T;
                 type Out = #rt;
@@ -1597,10 +1595,7 @@ fn dispatched(
                     #model::#inner(cpu, #(#ids),*)
                 }
             }
-            #[cfg(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma"))))]
-            return ::dyngen::cpu::dispatch(Call(#(#ids),*));
-            #[cfg(not(all(target_arch = "x86_64", not(all(target_feature = "avx2", target_feature = "fma")))))]
-            return Self::#inner(::dyngen::cpu::Baseline, #(#ids),*);
+            ::dyngen::cpu::dispatch(Call(#(#ids),*))
         }
     } else {
         quote!(Self::#inner(::dyngen::cpu::Baseline, #(#ids),*))
