@@ -23,8 +23,9 @@
 //! Every call reads its state from a ring of 64 pre-generated random states
 //! (SplitMix64, fixed seed; the same states `examples/pinocchio_states.rs` writes
 //! for the Stanford arm) through `std::hint::black_box`, the coefficient vector a and
-//! the parameters go through `black_box` on every call too, and every output goes
-//! into `black_box`, so nothing can be hoisted or constant-folded. The loop and
+//! the parameters go through `black_box` on every call too, and every output escapes
+//! through `black_box(&output)` where the call wrote it (as the Pinocchio program's
+//! `escape(data.M.data())`), so nothing can be hoisted or constant-folded. The loop and
 //! `black_box` overhead is measured the same way (returning q itself) and printed;
 //! it is included in every number. The numeric reference allocates its results
 //! (`Vec`, `DMatrix`), which its numbers include: that is its real cost.
@@ -156,7 +157,12 @@ fn time<S, O>(cfg: &Config, ring: &[S; RING], mut f: impl FnMut(&S) -> O) -> Tim
         let start = Instant::now();
         let mut k = 0usize;
         for _ in 0..calls {
-            black_box(f(black_box(&ring[k])));
+            // By reference, not `black_box(f(..))`: moving a large result (M, C, Y)
+            // into `black_box` made LLVM copy it with `memcpy`, whose wide loads then
+            // wait for the call's fresh 8-byte stores (no store forwarding), about
+            // 24 ns of Stanford's M: a cost of this loop, not of the function.
+            let out = f(black_box(&ring[k]));
+            black_box(&out);
             k = (k + 1) & (RING - 1);
         }
         start.elapsed()

@@ -43,18 +43,18 @@ fn main() {
     let mut sink = 0.0;
     for i in 0..calls {
         let (q, qd, qdd) = black_box(&states[i % 64]);
-        // Every output goes through black_box: summing one entry would let the
-        // optimiser drop the work of the others from the inlined call.
+        // Every output escapes (`escape`): summing one entry would let the optimiser
+        // drop the work of the others from the inlined call.
         sink += match function.as_str() {
-            "inverse_dynamics" => black_box(Stanford::inverse_dynamics(q, qd, qdd, &a))[0],
-            "mass_matrix" => black_box(Stanford::mass_matrix(q, &a))[(0, 0)],
-            "gravity" => black_box(Stanford::gravity(q, &a))[1],
-            "coriolis_vector" => black_box(Stanford::coriolis_vector(q, qd, &a))[0],
+            "inverse_dynamics" => escape(Stanford::inverse_dynamics(q, qd, qdd, &a))[0],
+            "mass_matrix" => escape(Stanford::mass_matrix(q, &a))[(0, 0)],
+            "gravity" => escape(Stanford::gravity(q, &a))[1],
+            "coriolis_vector" => escape(Stanford::coriolis_vector(q, qd, &a))[0],
             "forward_dynamics" => match Stanford::forward_dynamics(q, qd, qd, &a) {
-                Ok(v) => black_box(v)[0],
+                Ok(v) => escape(v)[0],
                 Err(_) => 0.0,
             },
-            "sin_cos" => black_box(dyngen::trig::sin_cos(q[0])).0,
+            "sin_cos" => escape(dyngen::trig::sin_cos(q[0])).0,
             other => {
                 eprintln!("unknown function {other}");
                 std::process::exit(2);
@@ -62,4 +62,12 @@ fn main() {
         };
     }
     black_box(sink);
+}
+
+/// The whole result escapes where the call wrote it, by reference (as the benchmark's
+/// loop): `black_box(result)` by value made LLVM `memcpy` M into `black_box`'s slot.
+#[inline(always)]
+fn escape<O>(o: O) -> O {
+    black_box(&o);
+    o
 }
