@@ -440,7 +440,7 @@ impl Planar2R {
         w2 = w1 * a2;
         w3 = qd1 + qd2;
         w4 = w3 * w3;
-        w5 = w4 * a2;
+        w5 = a2 * w4;
         w7 = cpu.neg_mul_add(s2, w5, w2);
         o[0] = w7;
         o[1] = w2;
@@ -559,17 +559,17 @@ impl Planar2R {
             mut w14,
         ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
         let mut o = [T::zero(); 2usize];
-        w3 = cpu.mul_sub(c1, c2, s1 * s2);
-        w5 = qd1 * qd1;
-        w6 = w5 * s2;
-        w8 = cpu.mul_add(w6, a2, w3 * a5);
-        w9 = cpu.mul_add(c1, a4, w8);
-        w10 = qd1 + qd2;
-        w11 = w10 * w10;
-        w12 = w11 * a2;
-        w14 = cpu.neg_mul_add(s2, w12, w9);
+        w0 = qd1 * qd1;
+        w1 = s2 * w0;
+        w5 = cpu.mul_sub(c1, c2, s1 * s2);
+        w7 = cpu.mul_add(w5, a5, w1 * a2);
+        w9 = qd1 + qd2;
+        w10 = w9 * w9;
+        w11 = a2 * w10;
+        w13 = cpu.mul_sub(c1, a4, s2 * w11);
+        w14 = w7 + w13;
         o[0] = w14;
-        o[1] = w8;
+        o[1] = w7;
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )
@@ -675,23 +675,23 @@ impl Planar2R {
             T,
         );
         let mut o = [T::zero(); 2usize];
-        w0 = a1 - a3;
-        w3 = cpu.mul_add(c1, a4, qdd1 * w0);
-        w4 = qdd1 + qdd2;
-        w8 = cpu.mul_sub(c1, c2, s1 * s2);
-        w10 = cpu.mul_add(w8, a5, w4 * a3);
-        w11 = qd1 * qd1;
-        w14 = cpu.mul_add(qdd1, c2, w11 * s2);
-        w16 = cpu.mul_add(w14, a2, w10);
-        w17 = w3 + w16;
-        w18 = w4 * a2;
-        w20 = qd1 + qd2;
-        w21 = w20 * w20;
-        w22 = w21 * a2;
-        w24 = cpu.mul_sub(c2, w18, s2 * w22);
-        w25 = w17 + w24;
+        w0 = qdd1 + qdd2;
+        w4 = cpu.mul_sub(c1, c2, s1 * s2);
+        w6 = cpu.mul_add(w4, a5, a3 * w0);
+        w7 = qd1 * qd1;
+        w10 = cpu.mul_add(qdd1, c2, s2 * w7);
+        w12 = cpu.mul_add(w10, a2, w6);
+        w13 = a1 - a3;
+        w16 = cpu.mul_add(c1, a4, qdd1 * w13);
+        w17 = w0 * a2;
+        w19 = qd1 + qd2;
+        w20 = w19 * w19;
+        w21 = a2 * w20;
+        w23 = cpu.mul_sub(c2, w17, s2 * w21);
+        w24 = w16 + w23;
+        w25 = w12 + w24;
         o[0] = w25;
-        o[1] = w16;
+        o[1] = w12;
         ::dyngen::nalgebra::SVector::from_array_storage(
             ::dyngen::nalgebra::ArrayStorage([[o[0], o[1]]]),
         )

@@ -30,7 +30,9 @@ use crate::model::{Convention, JointKind};
 use std::collections::{BTreeMap, HashMap};
 
 mod composite;
+mod reassociate;
 pub use composite::{forward_program, mass_program};
+use reassociate::reassociate;
 
 /// Which terms of τ = M q̈ + C q̇ + g + (rotor) to build.
 #[derive(Clone, Copy, Debug)]
@@ -605,7 +607,7 @@ impl Backward<'_, '_> {
 /// τ_1 … τ_N; `None` when the method does not apply to this model (parameters inside
 /// trigonometric functions, where monomials are not independent) or numbers overflow.
 pub fn program(st: &Setup, coefficients: &[Poly], a_start: usize, terms: Terms) -> Option<Program> {
-    smallest(st, coefficients, a_start, |ne| {
+    smallest(st, coefficients, a_start, true, |ne| {
         let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
         taus(ne, links, st.convention)
     })
@@ -616,12 +618,16 @@ const PIVOT_ORDERS: u8 = 4;
 
 /// Builds the outputs under every variant (pivot order × canonical differences; each
 /// costs milliseconds, and the choice changes the program's size) and keeps the
-/// smallest program. `None` when the method does not apply (parameters inside sines
-/// and cosines) or every variant overflows.
+/// smallest program, its sums [`reassociate`]d by when their terms are ready if
+/// `latency` (the function's time is its longest dependency chain; not so for the
+/// regressor, whose N·K outputs are independent work, and where the reordering made
+/// Stanford's 4–18 % slower, measured). `None` when the method does not apply
+/// (parameters inside sines and cosines) or every variant overflows.
 fn smallest(
     st: &Setup,
     coefficients: &[Poly],
     a_start: usize,
+    latency: bool,
     build: impl Fn(&mut Ne) -> Vec<Id>,
 ) -> Option<Program> {
     let l = &st.layout;
@@ -641,7 +647,7 @@ fn smallest(
                 column: None,
             };
             let outs = build(&mut ne);
-            (!ne.g.overflow).then(|| lower_best(&ne.g, &outs))
+            (!ne.g.overflow).then(|| lower_best(&ne.g, &outs, latency.then_some(2 * l.n)))
         })
         .min_by_key(Program::size)
 }
@@ -709,7 +715,7 @@ pub fn matrix_program(
         acceleration: !coriolis,
         gravity: false,
     };
-    smallest(st, coefficients, a_start, |ne| {
+    smallest(st, coefficients, a_start, true, |ne| {
         let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
         let outs = taus(ne, links, st.convention);
         let n = outs.len();
@@ -744,7 +750,7 @@ pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> O
         acceleration: true,
         gravity: true,
     };
-    smallest(st, coefficients, 0, |ne| {
+    smallest(st, coefficients, 0, false, |ne| {
         let links = forward(ne, &st.joints, &st.gravity, st.convention, all);
         let n = links.len();
         let mut outs = vec![ZERO; n * columns];
@@ -1030,15 +1036,24 @@ fn choose_pivots(
 }
 
 /// The smaller of the program as built and its [`factored`] form, negations folded
-/// ([`Program::fold_negations`]).
-fn lower_best(g: &Graph, outs: &[Id]) -> Program {
+/// ([`Program::fold_negations`]); with `trig` (the number of leading variables that
+/// are sines and cosines), its sums [`reassociate`]d where that costs no operation.
+fn lower_best(g: &Graph, outs: &[Id], trig: Option<usize>) -> Program {
     let plain = lower(g, outs).fold_negations();
     let (fg, fouts) = factored(g, outs);
     let f = lower(&fg, &fouts).fold_negations();
-    if f.size() < plain.size() {
-        f
+    let (best, bg, bouts) = if f.size() < plain.size() {
+        (f, &fg, &fouts[..])
     } else {
-        plain
+        (plain, g, outs)
+    };
+    let Some(trig) = trig else { return best };
+    let (rg, routs) = reassociate(bg, bouts, trig);
+    let r = lower(&rg, &routs).fold_negations();
+    if r.size() <= best.size() {
+        r
+    } else {
+        best
     }
 }
 

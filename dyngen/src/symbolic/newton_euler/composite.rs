@@ -320,7 +320,7 @@ impl Column<'_, '_, '_> {
 /// M(q) (N² outputs, row-major) by composite rigid bodies; `None` as for
 /// [`program`](super::program).
 pub fn mass_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
-    smallest(st, coefficients, a_start, |ne| mass_outputs(ne, st))
+    smallest(st, coefficients, a_start, true, |ne| mass_outputs(ne, st))
 }
 
 /// M(q) (N² outputs, row-major) then C q̇ + g (N outputs) in one program, for forward
@@ -332,7 +332,7 @@ pub fn forward_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Opt
         acceleration: false,
         gravity: true,
     };
-    smallest(st, coefficients, a_start, |ne| {
+    smallest(st, coefficients, a_start, true, |ne| {
         let mut outs = mass_outputs(ne, st);
         let links = forward(ne, &st.joints, &st.gravity, st.convention, bias);
         outs.extend(taus(ne, links, st.convention));

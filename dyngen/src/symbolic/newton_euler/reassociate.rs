@@ -1,0 +1,437 @@
+//! Reassociation of sums by when their terms are ready (tree-height reduction): the
+//! same additions, in an order that shortens the longest chain of dependent
+//! operations. With the sines and cosines of all joints taken at once, that chain
+//! bounds much of the time of τ, M and C q̇ (consecutive calls overlap only as far
+//! as the CPU's reorder window reaches).
+//!
+//! The recursion builds sums in the order its formulas are written, e.g.
+//! `a₁ − (x + …) + a₁₀ − a₃₄` with the x part late: three dependent additions after x
+//! where one suffices, `(a₁ + a₁₀ − a₃₄) − x`. Every maximal sum (sums used only
+//! inside it opened into signed terms, as [`super::factored`] does) is rebuilt by a
+//! Huffman-like rule: repeatedly combine the two terms that are ready first, and kept
+//! as written where that is not earlier. "Ready" is an estimate from a latency model:
+//! an addition 2 cycles, a multiplication or a fused multiply–add 4, a sine or cosine
+//! [`TRIG`] (the vectorised kernel of [`crate::trig`]), every other input 0. A product
+//! used only in the sum is counted as fused into it (`emit` fuses such products): it
+//! joins a partial sum at max(partial, factors) + 4.
+//!
+//! The number of operations is unchanged (a sum of n terms still takes n − 1 binary
+//! operations; [`super::lower_best`] keeps the old form should it ever be smaller);
+//! the rounding of the sums changes, as any reordering does. Measured on the Stanford
+//! arm: the model's longest chain of τ went from 202 to 112 cycles, of M from 110 to
+//! 82, and the functions took 0.92–0.95× the time.
+
+use super::*;
+
+/// Cycles of an addition or subtraction.
+const ADD: u32 = 2;
+/// Cycles of a multiplication, or of a multiply–add from its last operand.
+const MUL: u32 = 4;
+/// When a sine or cosine is ready, relative to the other inputs.
+const TRIG: u32 = 40;
+
+/// `outs` over `g` with every maximal sum reassociated; `trig` is the number of leading
+/// variables that are sines and cosines (2N in the layout).
+pub(super) fn reassociate(g: &Graph, outs: &[Id], trig: usize) -> (Graph, Vec<Id>) {
+    let n = g.nodes.len();
+    let mut uses = vec![0u32; n];
+    let mut live = vec![false; n];
+    let mut stack: Vec<Id> = outs.to_vec();
+    for o in outs {
+        uses[o.0 as usize] += 1;
+    }
+    while let Some(id) = stack.pop() {
+        if live[id.0 as usize] {
+            continue;
+        }
+        live[id.0 as usize] = true;
+        let children: Vec<Id> = match &g.nodes[id.0 as usize] {
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => vec![*a, *b],
+            Node::Neg(a) => vec![*a],
+            Node::Const(_) | Node::Var(_) => Vec::new(),
+        };
+        for c in &children {
+            uses[c.0 as usize] += 1;
+            stack.push(*c);
+        }
+    }
+    let mut r = Rebuild {
+        g,
+        uses,
+        // Differences in the orientation asked for: the old graph's shared ones are
+        // rebuilt once, and a canonical orientation would leave signs where the new
+        // order cannot absorb them.
+        ng: Graph::new(false),
+        memo: HashMap::new(),
+        ready: HashMap::new(),
+        trig,
+    };
+    let nouts = outs
+        .iter()
+        .map(|o| {
+            let id = r.rebuild(*o);
+            // An output cannot absorb a sign: −(b − a) there (differences are built
+            // in one orientation) is a − b.
+            match r.ng.nodes[id.0 as usize] {
+                Node::Neg(x) => match r.ng.nodes[x.0 as usize] {
+                    Node::Sub(p, q) => r.ng.intern(Node::Sub(q, p)),
+                    _ => id,
+                },
+                _ => id,
+            }
+        })
+        .collect();
+    (r.ng, nouts)
+}
+
+/// A term of a sum being rebuilt.
+struct Term {
+    /// `true` for +.
+    plus: bool,
+    /// The term, or for a fused product its factors.
+    node: Id,
+    factors: Option<(Id, Id)>,
+    /// When it is ready: for a fused product, when its factors are.
+    at: u32,
+}
+
+impl Term {
+    /// The time used to pick the next pair: a product on its own takes [`MUL`].
+    fn key(&self) -> u32 {
+        self.at + if self.factors.is_some() { MUL } else { 0 }
+    }
+}
+
+struct Rebuild<'a> {
+    g: &'a Graph,
+    uses: Vec<u32>,
+    ng: Graph,
+    memo: HashMap<Id, Id>,
+    /// Estimated ready times of the new graph's nodes.
+    ready: HashMap<Id, u32>,
+    trig: usize,
+}
+
+impl Rebuild<'_> {
+    /// When node `id` of the new graph is ready under the model.
+    fn ready(&mut self, id: Id) -> u32 {
+        if let Some(t) = self.ready.get(&id) {
+            return *t;
+        }
+        let t = match self.ng.nodes[id.0 as usize] {
+            Node::Const(_) => 0,
+            Node::Var(v) => {
+                if v < self.trig {
+                    TRIG
+                } else {
+                    0
+                }
+            }
+            Node::Mul(a, b) => self.ready(a).max(self.ready(b)) + MUL,
+            Node::Add(a, b) | Node::Sub(a, b) => self.ready(a).max(self.ready(b)) + ADD,
+            // Absorbed by the sum or product around it, as a rule.
+            Node::Neg(a) => self.ready(a),
+        };
+        self.ready.insert(id, t);
+        t
+    }
+
+    fn is_sum(&self, id: Id) -> bool {
+        matches!(
+            self.g.nodes[id.0 as usize],
+            Node::Add(..) | Node::Sub(..) | Node::Neg(_)
+        )
+    }
+
+    /// The signed leaves of the sum at `id` (entering sums used only here).
+    fn terms(&self, id: Id, plus: bool, out: &mut Vec<(Id, bool)>, top: bool) {
+        if !(top || self.is_sum(id) && self.uses[id.0 as usize] == 1) {
+            out.push((id, plus));
+            return;
+        }
+        match self.g.nodes[id.0 as usize] {
+            Node::Add(a, b) => {
+                self.terms(a, plus, out, false);
+                self.terms(b, plus, out, false);
+            }
+            Node::Sub(a, b) => {
+                self.terms(a, plus, out, false);
+                self.terms(b, !plus, out, false);
+            }
+            Node::Neg(a) => self.terms(a, !plus, out, false),
+            _ => out.push((id, plus)),
+        }
+    }
+
+    fn rebuild(&mut self, id: Id) -> Id {
+        if let Some(x) = self.memo.get(&id) {
+            return *x;
+        }
+        let out = match self.g.nodes[id.0 as usize].clone() {
+            Node::Const(r) => self.ng.konst(Some(r)),
+            Node::Var(v) => self.ng.var(v),
+            Node::Mul(a, b) => {
+                let (a, b) = (self.rebuild(a), self.rebuild(b));
+                self.ng.mul(a, b)
+            }
+            Node::Add(..) | Node::Sub(..) | Node::Neg(_) => {
+                let mut leaves = Vec::new();
+                self.terms(id, true, &mut leaves, true);
+                let mut terms = Vec::with_capacity(leaves.len());
+                for (leaf, plus) in leaves {
+                    let term = match self.g.nodes[leaf.0 as usize] {
+                        Node::Mul(x, y) if self.uses[leaf.0 as usize] == 1 => {
+                            let (x, y) = (self.rebuild(x), self.rebuild(y));
+                            let at = self.ready(x).max(self.ready(y));
+                            Term {
+                                plus,
+                                node: ZERO,
+                                factors: Some((x, y)),
+                                at,
+                            }
+                        }
+                        _ => {
+                            let node = self.rebuild(leaf);
+                            let at = self.ready(node);
+                            Term {
+                                plus,
+                                node,
+                                factors: None,
+                                at,
+                            }
+                        }
+                    };
+                    terms.push(term);
+                }
+                let greedy = self.combine(terms);
+                // The sum as written, where the reordering gains nothing.
+                let written = self.as_written(id, true);
+                if self.ready(greedy) < self.ready(written) {
+                    greedy
+                } else {
+                    written
+                }
+            }
+        };
+        self.memo.insert(id, out);
+        out
+    }
+
+    /// The sum at `id` rebuilt in its own order (its leaves through [`Self::rebuild`]),
+    /// with the model's times.
+    fn as_written(&mut self, id: Id, top: bool) -> Id {
+        if !(top || self.is_sum(id) && self.uses[id.0 as usize] == 1) {
+            return self.rebuild(id);
+        }
+        let out = match self.g.nodes[id.0 as usize] {
+            Node::Add(a, b) | Node::Sub(a, b) => {
+                let minus = matches!(self.g.nodes[id.0 as usize], Node::Sub(..));
+                let (ta, ea) = self.written_term(a);
+                let (tb, eb) = self.written_term(b);
+                let at = match (ta.1, tb.1) {
+                    (false, false) => ta.0.max(tb.0) + ADD,
+                    (true, true) => (ta.0 + MUL).max(tb.0).min((tb.0 + MUL).max(ta.0)) + MUL,
+                    _ => ta.0.max(tb.0) + MUL,
+                };
+                let node = if minus {
+                    self.ng.sub(ea, eb)
+                } else {
+                    self.ng.add(ea, eb)
+                };
+                self.ready.entry(node).or_insert(at);
+                node
+            }
+            Node::Neg(a) => {
+                let x = self.as_written(a, false);
+                self.ng.neg(x)
+            }
+            _ => self.rebuild(id),
+        };
+        out
+    }
+
+    /// An operand of a sum as written: ((time, fused product?), node).
+    fn written_term(&mut self, id: Id) -> ((u32, bool), Id) {
+        match self.g.nodes[id.0 as usize] {
+            Node::Mul(x, y) if self.uses[id.0 as usize] == 1 => {
+                let (x, y) = (self.rebuild(x), self.rebuild(y));
+                let at = self.ready(x).max(self.ready(y));
+                ((at, true), self.ng.mul(x, y))
+            }
+            _ => {
+                let node = self.as_written(id, false);
+                ((self.ready(node), false), node)
+            }
+        }
+    }
+
+    /// The node of a term (a fused product as its product).
+    fn node(&mut self, t: &Term) -> Id {
+        match t.factors {
+            Some((x, y)) => self.ng.mul(x, y),
+            None => t.node,
+        }
+    }
+
+    /// Σ ±terms, the two ready first combined first.
+    fn combine(&mut self, mut terms: Vec<Term>) -> Id {
+        if terms.is_empty() {
+            return ZERO;
+        }
+        while terms.len() > 1 {
+            // The two smallest keys; ties by position keep the written order.
+            terms.sort_by_key(Term::key);
+            let b = terms.remove(1);
+            let a = terms.remove(0);
+            let at = match (a.factors, b.factors) {
+                (None, None) => a.at.max(b.at) + ADD,
+                (Some(_), None) => a.at.max(b.at) + MUL,
+                (None, Some(_)) => a.at.max(b.at) + MUL,
+                (Some(_), Some(_)) => (a.at + MUL).max(b.at).min((b.at + MUL).max(a.at)) + MUL,
+            };
+            let (na, nb) = (self.node(&a), self.node(&b));
+            let (plus, node) = match (a.plus, b.plus) {
+                (true, true) => (true, self.ng.add(na, nb)),
+                (false, false) => (false, self.ng.add(na, nb)),
+                (true, false) => (true, self.ng.sub(na, nb)),
+                (false, true) => (true, self.ng.sub(nb, na)),
+            };
+            // The model's time, not the node's recursive estimate: the node may be
+            // shared, and its fused products are counted as fused.
+            self.ready.entry(node).or_insert(at);
+            terms.push(Term {
+                plus,
+                node,
+                factors: None,
+                at,
+            });
+        }
+        let last = terms.pop().expect("one term left");
+        let node = self.node(&last);
+        if last.plus {
+            node
+        } else {
+            self.ng.neg(node)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value of `id` with variable v = `vars[v]` (small integers: exact in f64).
+    fn eval(g: &Graph, id: Id, vars: &[f64]) -> f64 {
+        match g.nodes[id.0 as usize] {
+            Node::Const(r) => r.to_f64(),
+            Node::Var(v) => vars[v],
+            Node::Add(a, b) => eval(g, a, vars) + eval(g, b, vars),
+            Node::Sub(a, b) => eval(g, a, vars) - eval(g, b, vars),
+            Node::Mul(a, b) => eval(g, a, vars) * eval(g, b, vars),
+            Node::Neg(a) => -eval(g, a, vars),
+        }
+    }
+
+    /// The model's time of `id` (products fused into the sum that reads them not
+    /// modelled: an upper bound) and its number of operations.
+    fn depth(g: &Graph, id: Id, trig: usize) -> u32 {
+        match g.nodes[id.0 as usize] {
+            Node::Const(_) => 0,
+            Node::Var(v) => {
+                if v < trig {
+                    TRIG
+                } else {
+                    0
+                }
+            }
+            Node::Mul(a, b) => depth(g, a, trig).max(depth(g, b, trig)) + MUL,
+            Node::Add(a, b) | Node::Sub(a, b) => depth(g, a, trig).max(depth(g, b, trig)) + ADD,
+            Node::Neg(a) => depth(g, a, trig) + ADD,
+        }
+    }
+
+    fn ops(g: &Graph, outs: &[Id]) -> usize {
+        let mut seen = vec![false; g.nodes.len()];
+        let mut stack = outs.to_vec();
+        let mut n = 0;
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.0 as usize], true) {
+                continue;
+            }
+            match g.nodes[id.0 as usize] {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                    n += 1;
+                    stack.extend([a, b]);
+                }
+                Node::Neg(a) => {
+                    n += 1;
+                    stack.push(a);
+                }
+                _ => {}
+            }
+        }
+        n
+    }
+
+    /// Variables 0 and 1 are a sine and a cosine, 2… coefficients.
+    #[test]
+    fn late_terms_join_last_and_values_and_counts_stay() {
+        let mut g = Graph::new(false);
+        let (s, c) = (g.var(0), g.var(1));
+        let a: Vec<Id> = (2..8).map(|v| g.var(v)).collect();
+        // a₂ − s·c + a₃ + a₄ − a₅, written in that order: the late product s·c first.
+        let sc = g.mul(s, c);
+        let t = g.sub(a[0], sc);
+        let t = g.add(t, a[1]);
+        let t = g.add(t, a[2]);
+        let out1 = g.sub(t, a[3]);
+        // (c·a₆ + a₇) · s + a₂, with a shared difference used twice.
+        let ca = g.mul(c, a[4]);
+        let u = g.add(ca, a[5]);
+        let us = g.mul(u, s);
+        let d = g.sub(a[0], a[1]);
+        let out2 = g.add(us, a[0]);
+        let out3 = g.mul(d, d);
+        let outs = [out1, out2, out3];
+        let (ng, nouts) = reassociate(&g, &outs, 2);
+        assert_eq!(ops(&ng, &nouts), ops(&g, &outs));
+        for k in 0..20 {
+            let vars: Vec<f64> = (0..8)
+                .map(|v| ((v * 7 + k * 3) % 11) as f64 - 5.0)
+                .collect();
+            for (o, n) in outs.iter().zip(&nouts) {
+                assert_eq!(eval(&g, *o, &vars), eval(&ng, *n, &vars));
+            }
+        }
+        // s·c at 44; as written three additions follow it, reassociated one.
+        assert_eq!(depth(&g, out1, 2), TRIG + MUL + 4 * ADD);
+        assert_eq!(depth(&ng, nouts[0], 2), TRIG + MUL + ADD);
+        // Nothing to gain in the others: unchanged.
+        assert_eq!(depth(&ng, nouts[1], 2), depth(&g, out2, 2));
+        assert_eq!(depth(&ng, nouts[2], 2), depth(&g, out3, 2));
+    }
+
+    /// All-negative sums keep their sign, and a difference that is an output keeps
+    /// its orientation in a canonical graph (no negation left at the output).
+    #[test]
+    fn signs_survive_and_outputs_take_no_negation() {
+        let mut g = Graph::new(true);
+        let s = g.var(0);
+        let a: Vec<Id> = (2..6).map(|v| g.var(v)).collect();
+        let n1 = g.neg(a[0]);
+        let t = g.sub(n1, s);
+        let t = g.sub(t, a[1]);
+        let out1 = g.sub(t, a[2]);
+        let out2 = g.sub(a[3], a[0]);
+        let outs = [out1, out2];
+        let (ng, nouts) = reassociate(&g, &outs, 2);
+        assert!(ops(&ng, &nouts) <= ops(&g, &outs));
+        assert!(!matches!(ng.nodes[nouts[1].0 as usize], Node::Neg(_)));
+        for k in 0..20 {
+            let vars: Vec<f64> = (0..6).map(|v| ((v * 5 + k) % 9) as f64 - 4.0).collect();
+            for (o, n) in outs.iter().zip(&nouts) {
+                assert_eq!(eval(&g, *o, &vars), eval(&ng, *n, &vars));
+            }
+        }
+    }
+}
