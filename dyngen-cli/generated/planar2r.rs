@@ -563,11 +563,11 @@ impl Planar2R {
         w1 = s2 * w0;
         w5 = cpu.mul_sub(c1, c2, s1 * s2);
         w7 = cpu.mul_add(w5, a5, w1 * a2);
-        w9 = qd1 + qd2;
-        w10 = w9 * w9;
-        w11 = a2 * w10;
-        w13 = cpu.mul_sub(c1, a4, s2 * w11);
-        w14 = w7 + w13;
+        w9 = cpu.mul_add(c1, a4, w7);
+        w10 = qd1 + qd2;
+        w11 = w10 * w10;
+        w12 = a2 * w11;
+        w14 = cpu.neg_mul_add(s2, w12, w9);
         o[0] = w14;
         o[1] = w7;
         ::dyngen::nalgebra::SVector::from_array_storage(
@@ -683,13 +683,13 @@ impl Planar2R {
         w12 = cpu.mul_add(w10, a2, w6);
         w13 = a1 - a3;
         w16 = cpu.mul_add(c1, a4, qdd1 * w13);
-        w17 = w0 * a2;
-        w19 = qd1 + qd2;
-        w20 = w19 * w19;
-        w21 = a2 * w20;
-        w23 = cpu.mul_sub(c2, w17, s2 * w21);
-        w24 = w16 + w23;
-        w25 = w12 + w24;
+        w17 = w12 + w16;
+        w18 = w0 * a2;
+        w20 = qd1 + qd2;
+        w21 = w20 * w20;
+        w22 = a2 * w21;
+        w24 = cpu.mul_sub(c2, w18, s2 * w22);
+        w25 = w17 + w24;
         o[0] = w25;
         o[1] = w12;
         ::dyngen::nalgebra::SVector::from_array_storage(

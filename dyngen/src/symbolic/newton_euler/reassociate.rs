@@ -8,8 +8,9 @@
 //! `a₁ − (x + …) + a₁₀ − a₃₄` with the x part late: three dependent additions after x
 //! where one suffices, `(a₁ + a₁₀ − a₃₄) − x`. Every maximal sum (sums used only
 //! inside it opened into signed terms, as [`super::factored`] does) is rebuilt by a
-//! Huffman-like rule: repeatedly combine the two terms that are ready first, and kept
-//! as written where that is not earlier. "Ready" is an estimate from a latency model:
+//! Huffman-like rule: repeatedly combine the two terms that are ready first (but a
+//! product with a term that is not a product while there is one, so that it stays
+//! fusable), and kept as written where that is not earlier. "Ready" is an estimate from a latency model:
 //! an addition 2 cycles, a multiplication or a fused multiply–add 4, a sine or cosine
 //! [`TRIG`] (the vectorised kernel of [`crate::trig`]), every other input 0. A product
 //! used only in the sum is counted as fused into it (`emit` fuses such products): it
@@ -18,8 +19,10 @@
 //! The number of operations is unchanged (a sum of n terms still takes n − 1 binary
 //! operations; [`super::lower_best`] keeps the old form should it ever be smaller);
 //! the rounding of the sums changes, as any reordering does. Measured on the Stanford
-//! arm: the model's longest chain of τ went from 202 to 112 cycles, of M from 110 to
-//! 82, and the functions took 0.92–0.95× the time.
+//! arm: the model's longest chain of τ went from 202 to 130 cycles, of M from 110 to
+//! 82; τ and M took about 0.92× the time, in 885 instructions instead of 898 (τ) with
+//! every product fused as before (pairing products freely gave a chain of 112 cycles
+//! but 915 instructions, 18 fewer fused products, and no faster).
 
 use super::*;
 
@@ -279,9 +282,18 @@ impl Rebuild<'_> {
             return ZERO;
         }
         while terms.len() > 1 {
-            // The two smallest keys; ties by position keep the written order.
+            // The two smallest keys (ties by position keep the written order), except
+            // that a product joins a sum rather than another product while there is a
+            // sum: product + product leaves one product unfused, an instruction more.
             terms.sort_by_key(Term::key);
-            let b = terms.remove(1);
+            let partner = match terms[0].factors {
+                Some(_) => terms[1..]
+                    .iter()
+                    .position(|t| t.factors.is_none())
+                    .map_or(1, |k| k + 1),
+                None => 1,
+            };
+            let b = terms.remove(partner);
             let a = terms.remove(0);
             let at = match (a.factors, b.factors) {
                 (None, None) => a.at.max(b.at) + ADD,
@@ -409,6 +421,41 @@ mod tests {
         // Nothing to gain in the others: unchanged.
         assert_eq!(depth(&ng, nouts[1], 2), depth(&g, out2, 2));
         assert_eq!(depth(&ng, nouts[2], 2), depth(&g, out3, 2));
+    }
+
+    /// Products join a sum, not each other, while the sum has a term that is not a
+    /// product: product + product leaves one of them unfused.
+    #[test]
+    fn products_stay_fusable() {
+        let mut g = Graph::new(false);
+        let (s, c) = (g.var(0), g.var(1));
+        let a: Vec<Id> = (2..7).map(|v| g.var(v)).collect();
+        // s·a₂ + c·a₃ + s·a₄ + c·a₅ + a₆: four products ready at once, one plain term.
+        let mut t = g.mul(s, a[0]);
+        for (k, f) in [(1, c), (2, s), (3, c)] {
+            let p = g.mul(f, a[k]);
+            t = g.add(t, p);
+        }
+        let out = g.add(t, a[4]);
+        let (ng, nouts) = reassociate(&g, &[out], 2);
+        assert_eq!(ops(&ng, &nouts), ops(&g, &[out]));
+        let is_mul = |id: &Id| matches!(ng.nodes[id.0 as usize], Node::Mul(..));
+        // Over the result's nodes (the sum as written is built too, and left unused).
+        let mut stack = nouts.clone();
+        let mut sums = 0;
+        while let Some(id) = stack.pop() {
+            if let Node::Add(x, y) | Node::Sub(x, y) = ng.nodes[id.0 as usize] {
+                assert!(
+                    !(is_mul(&x) && is_mul(&y)),
+                    "two products added: {x:?}, {y:?}"
+                );
+                sums += 1;
+                stack.extend([x, y]);
+            }
+        }
+        assert_eq!(sums, 4);
+        let vars: Vec<f64> = (0..7).map(|v| v as f64 - 3.0).collect();
+        assert_eq!(eval(&g, out, &vars), eval(&ng, nouts[0], &vars));
     }
 
     /// All-negative sums keep their sign, and a difference that is an output keeps
