@@ -229,6 +229,56 @@ impl Graph {
         self.intern(Node::Mul(a, b))
     }
 
+    /// How many readers each node has among the nodes reachable from `outs`, an
+    /// output counting as one.
+    fn uses(&self, outs: &[Id]) -> Vec<u32> {
+        let n = self.nodes.len();
+        let mut uses = vec![0u32; n];
+        let mut live = vec![false; n];
+        let mut stack: Vec<Id> = outs.to_vec();
+        for o in outs {
+            uses[o.0 as usize] += 1;
+        }
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut live[id.0 as usize], true) {
+                continue;
+            }
+            let children: Vec<Id> = match &self.nodes[id.0 as usize] {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => vec![*a, *b],
+                Node::Neg(a) => vec![*a],
+                Node::Const(_) | Node::Var(_) => Vec::new(),
+            };
+            for c in &children {
+                uses[c.0 as usize] += 1;
+                stack.push(*c);
+            }
+        }
+        uses
+    }
+
+    /// The signed terms (`true` for +) of the maximal sum at `id`: sums and negations
+    /// read only inside it (`uses`, from [`Graph::uses`]) are opened.
+    fn sum_leaves(&self, uses: &[u32], id: Id) -> Vec<(Id, bool)> {
+        let mut out = Vec::new();
+        let mut stack = vec![(id, true, true)];
+        while let Some((id, plus, top)) = stack.pop() {
+            let node = &self.nodes[id.0 as usize];
+            let sum = matches!(node, Node::Add(..) | Node::Sub(..) | Node::Neg(_));
+            if !(sum && (top || uses[id.0 as usize] == 1)) {
+                out.push((id, plus));
+                continue;
+            }
+            // Pushed right to left: the terms come out in the written order.
+            match *node {
+                Node::Add(a, b) => stack.extend([(b, plus, false), (a, plus, false)]),
+                Node::Sub(a, b) => stack.extend([(b, !plus, false), (a, plus, false)]),
+                Node::Neg(a) => stack.push((a, !plus, false)),
+                _ => unreachable!("a sum"),
+            }
+        }
+        out
+    }
+
     /// ∂root/∂x_var by forward differentiation of the graph (memoised per variable).
     fn derivative(&mut self, root: Id, var: usize, memo: &mut HashMap<Id, Id>) -> Id {
         if let Some(d) = memo.get(&root) {
@@ -1063,28 +1113,7 @@ fn lower_best(g: &Graph, outs: &[Id], trig: Option<usize>) -> Program {
 /// one multiplication instead of several (effective parameters meeting the same
 /// kinematic product, or one parameter meeting several).
 fn factored(g: &Graph, outs: &[Id]) -> (Graph, Vec<Id>) {
-    let n = g.nodes.len();
-    let mut uses = vec![0u32; n];
-    let mut live = vec![false; n];
-    let mut stack: Vec<Id> = outs.to_vec();
-    for o in outs {
-        uses[o.0 as usize] += 1;
-    }
-    while let Some(id) = stack.pop() {
-        if live[id.0 as usize] {
-            continue;
-        }
-        live[id.0 as usize] = true;
-        let children: Vec<Id> = match &g.nodes[id.0 as usize] {
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => vec![*a, *b],
-            Node::Neg(a) => vec![*a],
-            Node::Const(_) | Node::Var(_) => Vec::new(),
-        };
-        for c in &children {
-            uses[c.0 as usize] += 1;
-            stack.push(*c);
-        }
-    }
+    let uses = g.uses(outs);
     let mut f = Factor {
         g,
         uses,
@@ -1103,33 +1132,6 @@ struct Factor<'a> {
 }
 
 impl Factor<'_> {
-    fn is_sum(&self, id: Id) -> bool {
-        matches!(
-            self.g.nodes[id.0 as usize],
-            Node::Add(..) | Node::Sub(..) | Node::Neg(_)
-        )
-    }
-
-    /// The signed leaves of the sum at `id` (entering sums used only here).
-    fn terms(&self, id: Id, plus: bool, out: &mut Vec<(Id, bool)>, top: bool) {
-        if !(top || self.is_sum(id) && self.uses[id.0 as usize] == 1) {
-            out.push((id, plus));
-            return;
-        }
-        match self.g.nodes[id.0 as usize] {
-            Node::Add(a, b) => {
-                self.terms(a, plus, out, false);
-                self.terms(b, plus, out, false);
-            }
-            Node::Sub(a, b) => {
-                self.terms(a, plus, out, false);
-                self.terms(b, !plus, out, false);
-            }
-            Node::Neg(a) => self.terms(a, !plus, out, false),
-            _ => out.push((id, plus)),
-        }
-    }
-
     fn rebuild(&mut self, id: Id) -> Id {
         if let Some(x) = self.memo.get(&id) {
             return *x;
@@ -1142,8 +1144,7 @@ impl Factor<'_> {
                 self.ng.mul(a, b)
             }
             Node::Add(..) | Node::Sub(..) | Node::Neg(_) => {
-                let mut leaves = Vec::new();
-                self.terms(id, true, &mut leaves, true);
+                let leaves = self.g.sum_leaves(&self.uses, id);
                 // Products used only here are candidates for factoring.
                 let mut cands: Vec<(Id, Id, bool)> = Vec::new();
                 let mut rest: Vec<(Id, bool)> = Vec::new();

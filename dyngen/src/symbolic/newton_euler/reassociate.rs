@@ -36,28 +36,7 @@ const TRIG: u32 = 40;
 /// `outs` over `g` with every maximal sum reassociated; `trig` is the number of leading
 /// variables that are sines and cosines (2N in the layout).
 pub(super) fn reassociate(g: &Graph, outs: &[Id], trig: usize) -> (Graph, Vec<Id>) {
-    let n = g.nodes.len();
-    let mut uses = vec![0u32; n];
-    let mut live = vec![false; n];
-    let mut stack: Vec<Id> = outs.to_vec();
-    for o in outs {
-        uses[o.0 as usize] += 1;
-    }
-    while let Some(id) = stack.pop() {
-        if live[id.0 as usize] {
-            continue;
-        }
-        live[id.0 as usize] = true;
-        let children: Vec<Id> = match &g.nodes[id.0 as usize] {
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => vec![*a, *b],
-            Node::Neg(a) => vec![*a],
-            Node::Const(_) | Node::Var(_) => Vec::new(),
-        };
-        for c in &children {
-            uses[c.0 as usize] += 1;
-            stack.push(*c);
-        }
-    }
+    let uses = g.uses(outs);
     let mut r = Rebuild {
         g,
         uses,
@@ -146,26 +125,6 @@ impl Rebuild<'_> {
         )
     }
 
-    /// The signed leaves of the sum at `id` (entering sums used only here).
-    fn terms(&self, id: Id, plus: bool, out: &mut Vec<(Id, bool)>, top: bool) {
-        if !(top || self.is_sum(id) && self.uses[id.0 as usize] == 1) {
-            out.push((id, plus));
-            return;
-        }
-        match self.g.nodes[id.0 as usize] {
-            Node::Add(a, b) => {
-                self.terms(a, plus, out, false);
-                self.terms(b, plus, out, false);
-            }
-            Node::Sub(a, b) => {
-                self.terms(a, plus, out, false);
-                self.terms(b, !plus, out, false);
-            }
-            Node::Neg(a) => self.terms(a, !plus, out, false),
-            _ => out.push((id, plus)),
-        }
-    }
-
     fn rebuild(&mut self, id: Id) -> Id {
         if let Some(x) = self.memo.get(&id) {
             return *x;
@@ -178,8 +137,7 @@ impl Rebuild<'_> {
                 self.ng.mul(a, b)
             }
             Node::Add(..) | Node::Sub(..) | Node::Neg(_) => {
-                let mut leaves = Vec::new();
-                self.terms(id, true, &mut leaves, true);
+                let leaves = self.g.sum_leaves(&self.uses, id);
                 let mut terms = Vec::with_capacity(leaves.len());
                 for (leaf, plus) in leaves {
                     let term = match self.g.nodes[leaf.0 as usize] {
