@@ -7,14 +7,16 @@
 //! The recursion builds sums in the order its formulas are written, e.g.
 //! `a₁ − (x + …) + a₁₀ − a₃₄` with the x part late: three dependent additions after x
 //! where one suffices, `(a₁ + a₁₀ − a₃₄) − x`. Every maximal sum (sums used only
-//! inside it opened into signed terms, as [`super::factored`] does) is rebuilt by a
-//! Huffman-like rule: repeatedly combine the two terms that are ready first (but a
-//! product with a term that is not a product while there is one, so that it stays
-//! fusable), and kept as written where that is not earlier. "Ready" is an estimate from a latency model:
-//! an addition 2 cycles, a multiplication or a fused multiply–add 4, a sine or cosine
-//! [`TRIG`] (the vectorised kernel of [`crate::trig`]), every other input 0. A product
-//! used only in the sum is counted as fused into it (`emit` fuses such products): it
-//! joins a partial sum at max(partial, factors) + 4.
+//! inside it opened into signed terms, [`Graph::sum_leaves`], as [`super::factored`]
+//! does) is rebuilt by a Huffman-like rule: repeatedly combine the two terms that are
+//! ready first (but a product with a term that is not a product while there is one,
+//! so that it stays fusable), and kept as written where that is not earlier. "Ready"
+//! is an estimate from a latency model: an addition 2 cycles, a multiplication or a
+//! fused multiply–add 4, a sine or cosine [`TRIG`] (the vectorised kernel of
+//! [`crate::trig`]), every other input 0. A product used only in the sum is counted
+//! as fused into it (`emit` fuses such products): it joins a partial sum at
+//! max(partial, factors) + 4. On a build without FMA (the SSE2 path) the products are
+//! not fused and the model is off; measured there, the result is mixed (README).
 //!
 //! The number of operations is unchanged (a sum of n terms still takes n − 1 binary
 //! operations; [`super::lower_best`] keeps the old form should it ever be smaller);
