@@ -1257,12 +1257,12 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         "Physical parameters of [`{name_str}`], one per symbolic value in its description."
     );
     // The functions over any scalar T, each dispatched on the CPU (`dispatched`).
-    let st = |s: &TokenStream| s.clone();
-    let vn = |s: &TokenStream| quote!(::dyngen::nalgebra::SVector<#s, #n>);
-    let vk = |s: &TokenStream| quote!(::dyngen::nalgebra::SVector<#s, #k>);
-    let mnn = |s: &TokenStream| quote!(::dyngen::nalgebra::SMatrix<#s, #n, #n>);
-    let mnk = |s: &TokenStream| quote!(::dyngen::nalgebra::SMatrix<#s, #n, #k>);
-    let fwd = |s: &TokenStream| quote!(::core::result::Result<::dyngen::nalgebra::SVector<#s, #n>, ::dyngen::NotPositiveDefinite>);
+    let st = quote!(T);
+    let vn = quote!(::dyngen::nalgebra::SVector<T, #n>);
+    let vk = quote!(::dyngen::nalgebra::SVector<T, #k>);
+    let mnn = quote!(::dyngen::nalgebra::SMatrix<T, #n, #n>);
+    let mnk = quote!(::dyngen::nalgebra::SMatrix<T, #n, #k>);
+    let fwd = quote!(::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite>);
     let mut with_copy: Vec<String> = Vec::new();
     // `calls`: the other generated functions the body runs (with its `cpu`); it gets a
     // copy where one of them has one.
@@ -1513,8 +1513,8 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     }
 }
 
-/// A type in generated code, for a given scalar.
-type Ty<'a> = &'a dyn Fn(&TokenStream) -> TokenStream;
+/// A type in generated code, over the scalar `T`.
+type Ty<'a> = &'a TokenStream;
 
 /// Fewest multiply–adds for which a body without `sin_cos_all` is dispatched.
 const DISPATCH_MIN_FUSED: usize = 32;
@@ -1573,12 +1573,11 @@ fn dispatched(
     body: &TokenStream,
     inherit: bool,
 ) -> (TokenStream, bool) {
-    let t = quote!(T);
     let name_id = format_ident!("{}", name);
     let inner = format_ident!("__{}", name);
     let ids: Vec<Ident> = args.iter().map(|(a, _)| format_ident!("{}", a)).collect();
-    let tys: Vec<TokenStream> = args.iter().map(|(_, ty)| ty(&t)).collect();
-    let rt = ret(&t);
+    let tys: Vec<&TokenStream> = args.iter().map(|(_, ty)| *ty).collect();
+    let rt = ret;
     let bound = quote!(::dyngen::nalgebra::RealField + Copy + 'static);
     let worth = inherit || worth_dispatching(body);
     let call = if worth {

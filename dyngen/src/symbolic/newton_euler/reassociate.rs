@@ -68,6 +68,17 @@ pub(super) fn reassociate(g: &Graph, outs: &[Id], trig: usize) -> (Graph, Vec<Id
     (r.ng, nouts)
 }
 
+/// When the sum of two terms is ready, each given as (time, whether it is a product
+/// fused into the sum, whose time is then its factors'): a fused product joins at
+/// max(other, factors) + [`MUL`]; of two products one is computed first.
+fn joined(a: (u32, bool), b: (u32, bool)) -> u32 {
+    match (a.1, b.1) {
+        (false, false) => a.0.max(b.0) + ADD,
+        (true, true) => (a.0 + MUL).max(b.0).min((b.0 + MUL).max(a.0)) + MUL,
+        _ => a.0.max(b.0) + MUL,
+    }
+}
+
 /// A term of a sum being rebuilt.
 struct Term {
     /// `true` for +.
@@ -191,11 +202,7 @@ impl Rebuild<'_> {
                 let minus = matches!(self.g.nodes[id.0 as usize], Node::Sub(..));
                 let (ta, ea) = self.written_term(a);
                 let (tb, eb) = self.written_term(b);
-                let at = match (ta.1, tb.1) {
-                    (false, false) => ta.0.max(tb.0) + ADD,
-                    (true, true) => (ta.0 + MUL).max(tb.0).min((tb.0 + MUL).max(ta.0)) + MUL,
-                    _ => ta.0.max(tb.0) + MUL,
-                };
+                let at = joined(ta, tb);
                 let node = if minus {
                     self.ng.sub(ea, eb)
                 } else {
@@ -255,12 +262,7 @@ impl Rebuild<'_> {
             };
             let b = terms.remove(partner);
             let a = terms.remove(0);
-            let at = match (a.factors, b.factors) {
-                (None, None) => a.at.max(b.at) + ADD,
-                (Some(_), None) => a.at.max(b.at) + MUL,
-                (None, Some(_)) => a.at.max(b.at) + MUL,
-                (Some(_), Some(_)) => (a.at + MUL).max(b.at).min((b.at + MUL).max(a.at)) + MUL,
-            };
+            let at = joined((a.at, a.factors.is_some()), (b.at, b.factors.is_some()));
             let (na, nb) = (self.node(&a), self.node(&b));
             let (plus, node) = match (a.plus, b.plus) {
                 (true, true) => (true, self.ng.add(na, nb)),
