@@ -513,10 +513,59 @@ mod simd {
         _mm256_castpd_si256
     );
 
+    /// x = n·π/2 + y₀ + y₁ lane by lane for |x| < 823 549.6: (n + 1.5·2⁵², y₀, y₁), n by
+    /// rounding x·2/π, y₀ + y₁ = x − n(P₁ + P₂ + P₃ + P₃ᵀ) from fdlibm's parts of π/2
+    /// (151 bits). P₁, P₂, P₃ have 33 bits and |n| ≤ 2¹⁹, so every n·P_k is exact, and
+    /// so is t = x − n·P₁ (Sterbenz). The two subtractions after it keep their exact
+    /// errors by Fast2Sum, s = a − b, e = (a − s) − b, three steps instead of TwoSum's
+    /// six (`TWO_SUM`, kept for the test that compares the two; the bits are the same).
+    /// Fast2Sum is exact when |a| ≥ |b|. Here it is exact for |a| < |b| too, because then
+    /// a − b fits in 53 bits and s has no error: t is a multiple of 2⁻⁵³ (|x| > π/4
+    /// when n ≠ 0) and n·P₂ of 2⁻⁶⁶, with |t − n·P₂| < 2|n·P₂| < 2⁻¹³·⁹; a remainder
+    /// r₂ below |n·P₃| ≤ 1.1·10⁻¹⁵ was itself exact, a multiple of 2⁻⁶⁶, and n·P₃ is
+    /// one of 2⁻¹⁰¹, with |r₂ − n·P₃| < 2⁻⁴⁸·⁷.
+    ///
+    /// # Safety
+    /// As [`kernel`].
+    #[inline(always)]
+    pub(super) unsafe fn reduce<V: Lanes, const FUSED: bool, const TWO_SUM: bool>(
+        x: V,
+    ) -> (V, V, V) {
+        // SAFETY: the caller's promise.
+        unsafe {
+            let splat = |v: f64| V::splat(v);
+            let big = if FUSED {
+                x.fmadd(splat(INVPIO2), splat(ROUND))
+            } else {
+                x.mul(splat(INVPIO2)).add(splat(ROUND))
+            };
+            let f = big.sub(splat(ROUND));
+            let two_diff = |p: V, q: V| {
+                let s = p.sub(q);
+                if TWO_SUM {
+                    let bb = s.sub(p);
+                    (s, p.sub(s.sub(bb)).sub(q.add(bb)))
+                } else {
+                    (s, p.sub(s).sub(q))
+                }
+            };
+            let t = if FUSED {
+                f.fnmadd(splat(PIO2_1), x)
+            } else {
+                x.sub(f.mul(splat(PIO2_1)))
+            };
+            let (r2, e2) = two_diff(t, f.mul(splat(PIO2_2)));
+            let (r3, e3) = two_diff(r2, f.mul(splat(PIO2_3)));
+            let tail = f.mul(splat(PIO2_3T)).sub(e2.add(e3));
+            let y0 = r3.sub(tail);
+            let y1 = r3.sub(y0).sub(tail);
+            (big, y0, y1)
+        }
+    }
+
     /// (sin x, cos x) lane by lane for |x| < 823 549.6, with the mathematics of
-    /// [`sin_cos_f64`] and no branches: the quadrant n by rounding x·2/π; x − n·π/2 in
-    /// double-double from fdlibm's four parts of π/2 (151 bits), the two subtractions
-    /// after the exact first one with their exact errors (two-sum); fdlibm's kernels,
+    /// [`sin_cos_f64`] and no branches: the quadrant n and x − n·π/2 by [`reduce`];
+    /// fdlibm's kernels,
     /// its case split of the cosine written as a selection; the quadrant's swap and
     /// signs from n's low bits. With `FUSED` the quadrant's rounding, the first
     /// reduction step (exact either way: P1 has 33 bits, n at most 20) and the
@@ -529,7 +578,7 @@ mod simd {
         // SAFETY: the caller's promise.
         unsafe {
             let splat = |v: f64| V::splat(v);
-            // a·b + c and c − a·b.
+            // a·b + c.
             let fmadd = |a: V, b: V, c: V| {
                 if FUSED {
                     a.fmadd(b, c)
@@ -537,27 +586,7 @@ mod simd {
                     a.mul(b).add(c)
                 }
             };
-            let fnmadd = |a: V, b: V, c: V| {
-                if FUSED {
-                    a.fnmadd(b, c)
-                } else {
-                    c.sub(a.mul(b))
-                }
-            };
-            let big = fmadd(x, splat(INVPIO2), splat(ROUND));
-            let f = big.sub(splat(ROUND));
-            let two_diff = |p: V, q: V| {
-                let s = p.sub(q);
-                let bb = s.sub(p);
-                let e = p.sub(s.sub(bb)).sub(q.add(bb));
-                (s, e)
-            };
-            let t = fnmadd(f, splat(PIO2_1), x);
-            let (r2, e2) = two_diff(t, f.mul(splat(PIO2_2)));
-            let (r3, e3) = two_diff(r2, f.mul(splat(PIO2_3)));
-            let tail = f.mul(splat(PIO2_3T)).sub(e2.add(e3));
-            let y0 = r3.sub(tail);
-            let y1 = r3.sub(y0).sub(tail);
+            let (big, y0, y1) = reduce::<V, FUSED, false>(x);
             // Kernels.
             let z = y0.mul(y0);
             let v = z.mul(y0);
@@ -858,6 +887,55 @@ mod tests {
             }
         }
         assert!(worst <= 1, "worst difference {worst} ulp");
+    }
+
+    /// The reduction's Fast2Sum steps give TwoSum's bits (both exact) at the doubles
+    /// nearest n·π/2 and a few ulps beside them for every quadrant n up to 2¹⁹, where the
+    /// remainders are smallest and the subtractions cancel, and at random angles; the
+    /// scan must meet remainders below |n·P₃| (the third step's hard case).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn fast_two_sum_reduction_is_exact() {
+        use simd::{reduce, Lanes, Pair};
+        fn same<const FUSED: bool>(x: [f64; 2]) -> bool {
+            // SAFETY: SSE2 is part of the x86_64 baseline; FMA only where built in.
+            unsafe {
+                let (b1, y1, t1) = reduce::<Pair, FUSED, false>(Pair::load(x));
+                let (b2, y2, t2) = reduce::<Pair, FUSED, true>(Pair::load(x));
+                let bits = |v: Pair| v.store().map(f64::to_bits);
+                (bits(b1), bits(y1), bits(t1)) == (bits(b2), bits(y2), bits(t2))
+            }
+        }
+        let check = |x: [f64; 2]| {
+            assert!(same::<false>(x), "{x:?}");
+            assert!(!BUILD_FUSED || same::<BUILD_FUSED>(x), "{x:?} fused");
+        };
+        let mut tiny = 0;
+        for n in 1..(1i64 << 19) {
+            let base = n as f64 * core::f64::consts::FRAC_PI_2;
+            for d in -3i64..=3 {
+                let x = f64::from_bits((base.to_bits() as i64 + d) as u64);
+                if x.abs() >= PAIR_LIMIT {
+                    continue;
+                }
+                check([x, -x]);
+                // SAFETY: as above.
+                let y0 = unsafe { reduce::<Pair, false, true>(Pair::splat(x)).1.store()[0] };
+                if y0.abs() < n as f64 * PIO2_3 {
+                    tiny += 1;
+                }
+            }
+        }
+        assert!(tiny > 0, "no remainder below |n·P₃| met");
+        let mut rng = Rng(0x5eed_f00d_2bad_cafe);
+        for range in [1.0, 10.0, 1e3, 8e5] {
+            for _ in 0..100_000 {
+                check([
+                    (2.0 * rng.next() - 1.0) * range,
+                    (2.0 * rng.next() - 1.0) * range,
+                ]);
+            }
+        }
     }
 
     /// Four lanes give what two pairs give, bit for bit.
