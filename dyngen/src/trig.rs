@@ -312,7 +312,7 @@ mod simd {
 
     /// Lanes of `f64` and the operations the kernel needs; the integer ones act on
     /// each lane's 64 bits. Every method is unsafe: [`Quad`]'s need AVX2 (`fmadd`,
-    /// `fnmadd` FMA) on the CPU that runs them.
+    /// `fnmadd`, `fmsub` FMA) on the CPU that runs them.
     pub(super) trait Lanes: Copy {
         /// The lanes as an array.
         type A;
@@ -327,6 +327,8 @@ mod simd {
         unsafe fn fmadd(self, b: Self, c: Self) -> Self;
         /// c − self·b, one rounding.
         unsafe fn fnmadd(self, b: Self, c: Self) -> Self;
+        /// self·b − c, one rounding.
+        unsafe fn fmsub(self, b: Self, c: Self) -> Self;
         unsafe fn and(self, b: Self) -> Self;
         /// ¬self ∧ b.
         unsafe fn andnot(self, b: Self) -> Self;
@@ -354,6 +356,7 @@ mod simd {
     macro_rules! lanes {
         ($t:ident, $n:literal, $load:ident, $store:ident, $set1:ident,
          $set1i:ident, $add:ident, $sub:ident, $mul:ident, $fmadd:ident, $fnmadd:ident,
+         $fmsub:ident,
          $and:ident, $andnot:ident, $or:ident, $xor:ident, $lt:path, $ge:path,
          $andi:ident, $addi:ident, $subi:ident, $slli:ident, $srli:ident, $srai:ident,
          $shuf:ident, $topd:ident, $tosi:ident) => {
@@ -398,6 +401,10 @@ mod simd {
                 #[inline(always)]
                 unsafe fn fnmadd(self, b: Self, c: Self) -> Self {
                     unsafe { $t($fnmadd(self.0, b.0, c.0)) }
+                }
+                #[inline(always)]
+                unsafe fn fmsub(self, b: Self, c: Self) -> Self {
+                    unsafe { $t($fmsub(self.0, b.0, c.0)) }
                 }
                 #[inline(always)]
                 unsafe fn and(self, b: Self) -> Self {
@@ -468,6 +475,7 @@ mod simd {
         _mm_mul_pd,
         _mm_fmadd_pd,
         _mm_fnmadd_pd,
+        _mm_fmsub_pd,
         _mm_and_pd,
         _mm_andnot_pd,
         _mm_or_pd,
@@ -496,6 +504,7 @@ mod simd {
         _mm256_mul_pd,
         _mm256_fmadd_pd,
         _mm256_fnmadd_pd,
+        _mm256_fmsub_pd,
         _mm256_and_pd,
         _mm256_andnot_pd,
         _mm256_or_pd,
@@ -568,8 +577,8 @@ mod simd {
     /// fdlibm's kernels,
     /// its case split of the cosine written as a selection; the quadrant's swap and
     /// signs from n's low bits. With `FUSED` the quadrant's rounding, the first
-    /// reduction step (exact either way: P1 has 33 bits, n at most 20) and the
-    /// polynomial steps are fused multiply–adds.
+    /// reduction step (exact either way: P1 has 33 bits, n at most 20), the
+    /// polynomial steps and the kernels' last corrections are fused multiply–adds.
     ///
     /// # Safety
     /// The CPU must have what `V`'s methods need, and FMA with `FUSED`.
@@ -578,12 +587,26 @@ mod simd {
         // SAFETY: the caller's promise.
         unsafe {
             let splat = |v: f64| V::splat(v);
-            // a·b + c.
+            // a·b + c, c − a·b and a·b − c.
             let fmadd = |a: V, b: V, c: V| {
                 if FUSED {
                     a.fmadd(b, c)
                 } else {
                     a.mul(b).add(c)
+                }
+            };
+            let fnmadd = |a: V, b: V, c: V| {
+                if FUSED {
+                    a.fnmadd(b, c)
+                } else {
+                    c.sub(a.mul(b))
+                }
+            };
+            let fmsub = |a: V, b: V, c: V| {
+                if FUSED {
+                    a.fmsub(b, c)
+                } else {
+                    a.mul(b).sub(c)
                 }
             };
             let (big, y0, y1) = reduce::<V, FUSED, false>(x);
@@ -596,8 +619,8 @@ mod simd {
             let rs = fmadd(z4, splat(S6), fmadd(z2, lin(S4, S5), lin(S2, S3)));
             let half = splat(0.5);
             // sin = y0 − ((z·(½y1 − v·rs) − y1) − v·S1)
-            let inner = half.mul(y1).sub(v.mul(rs));
-            let sn = y0.sub(z.mul(inner).sub(y1).sub(v.mul(splat(S1))));
+            let inner = fnmadd(v, rs, half.mul(y1));
+            let sn = y0.sub(fnmadd(v, splat(S1), fmsub(z, inner, y1)));
             let pc = fmadd(z4, lin(C5, C6), fmadd(z2, lin(C3, C4), lin(C1, C2)));
             // qx: 0 for |y0| < 0.3 (high word below 0x3fd33333), 0.28125 above
             // 0x3fe90000, else |y0|/4 with the low word cleared.
@@ -613,7 +636,7 @@ mod simd {
             // cos = (1 − qx) − ((½z − qx) − (z²·pc − y0·y1))
             let cs = splat(1.0)
                 .sub(qx)
-                .sub(half.mul(z).sub(qx).sub(z2.mul(pc).sub(y0.mul(y1))));
+                .sub(half.mul(z).sub(qx).sub(fmsub(z2, pc, y0.mul(y1))));
             // n's low bits are big's; a full-lane mask from bit 0, sign masks from bits
             // 1 of n and n + 1.
             let n = big;
