@@ -1223,24 +1223,9 @@ impl Factor<'_> {
 /// The reachable part of the graph as a program, one temporary per node, the outputs
 /// assigned at the end.
 fn lower(g: &Graph, outs: &[Id]) -> Program {
-    let mut live = vec![false; g.nodes.len()];
-    let mut stack: Vec<Id> = outs.to_vec();
-    while let Some(id) = stack.pop() {
-        if live[id.0 as usize] {
-            continue;
-        }
-        live[id.0 as usize] = true;
-        match g.nodes[id.0 as usize] {
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
-                stack.push(a);
-                stack.push(b);
-            }
-            Node::Neg(a) => stack.push(a),
-            Node::Const(_) | Node::Var(_) => {}
-        }
-    }
     // Emission order: depth first from the outputs (operands just before their first
-    // use), which keeps fewer values alive at once than creation order.
+    // use), which keeps fewer values alive at once than creation order; it reaches
+    // exactly the live nodes.
     let mut order: Vec<usize> = Vec::new();
     let mut placed = vec![false; g.nodes.len()];
     // (Measured on the Stanford arm: fewer instructions for τ than creation order or
@@ -1273,9 +1258,6 @@ fn lower(g: &Graph, outs: &[Id]) -> Program {
     let mut temps = 0;
     for i in order {
         let node = &g.nodes[i];
-        if !live[i] {
-            continue;
-        }
         let s = |id: &Id, slots: &[Option<Slot>]| {
             slots[id.0 as usize].clone().expect("operand before use")
         };
