@@ -203,8 +203,14 @@ mod tests {
     fn baseline_is_the_build() {
         let x = 1.0 + 2f64.powi(-30);
         let r = Baseline.mul_sub(x, x, 1.0 + 2f64.powi(-29));
-        let fused = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
-        assert_eq!(r, if fused { 2f64.powi(-60) } else { 0.0 });
+        assert_eq!(
+            r,
+            if crate::fma::BUILD_FUSED {
+                2f64.powi(-60)
+            } else {
+                0.0
+            }
+        );
         assert_eq!(r, crate::fma::mul_sub(x, x, 1.0 + 2f64.powi(-29)));
         let q = [0.3, -1.7, 2.9, 4.4, -0.2];
         let (s, c) = Baseline.sin_cos_all(q);

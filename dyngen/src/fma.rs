@@ -9,7 +9,7 @@
 use nalgebra::RealField;
 
 /// Whether the build's target has FMA.
-const BUILD_FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+pub(crate) const BUILD_FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
 
 /// p·q + c with one rounding where `FUSED` and the scalar is `f64`, `None` otherwise.
 ///

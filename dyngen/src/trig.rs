@@ -164,7 +164,7 @@ pub fn sin_cos_all<T: RealField + Copy + 'static, const M: usize>(x: [T; M]) -> 
 
 /// Whether the build's target has AVX2 (four lanes) and FMA (fused steps).
 const BUILD_QUAD: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx2"));
-const BUILD_FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+use crate::fma::BUILD_FUSED;
 
 /// [`sin_cos_all`] with four lanes where `QUAD`, fused multiply–adds where `FUSED`.
 ///
@@ -522,6 +522,54 @@ mod simd {
         _mm256_castpd_si256
     );
 
+    /// a·b + c: one rounding where `FUSED`, else the product rounded first.
+    ///
+    /// # Safety
+    /// As [`kernel`].
+    #[inline(always)]
+    unsafe fn madd<V: Lanes, const FUSED: bool>(a: V, b: V, c: V) -> V {
+        // SAFETY: the caller's promise.
+        unsafe {
+            if FUSED {
+                a.fmadd(b, c)
+            } else {
+                a.mul(b).add(c)
+            }
+        }
+    }
+
+    /// c − a·b, as [`madd`].
+    ///
+    /// # Safety
+    /// As [`kernel`].
+    #[inline(always)]
+    unsafe fn nmadd<V: Lanes, const FUSED: bool>(a: V, b: V, c: V) -> V {
+        // SAFETY: the caller's promise.
+        unsafe {
+            if FUSED {
+                a.fnmadd(b, c)
+            } else {
+                c.sub(a.mul(b))
+            }
+        }
+    }
+
+    /// a·b − c, as [`madd`].
+    ///
+    /// # Safety
+    /// As [`kernel`].
+    #[inline(always)]
+    unsafe fn msub<V: Lanes, const FUSED: bool>(a: V, b: V, c: V) -> V {
+        // SAFETY: the caller's promise.
+        unsafe {
+            if FUSED {
+                a.fmsub(b, c)
+            } else {
+                a.mul(b).sub(c)
+            }
+        }
+    }
+
     /// x = n·π/2 + y₀ + y₁ lane by lane for |x| < 823 549.6: (n + 1.5·2⁵², y₀, y₁), n by
     /// rounding x·2/π, y₀ + y₁ = x − n(P₁ + P₂ + P₃ + P₃ᵀ) from fdlibm's parts of π/2
     /// (151 bits). P₁, P₂, P₃ have 33 bits and |n| ≤ 2¹⁹, so every n·P_k is exact, and
@@ -543,11 +591,7 @@ mod simd {
         // SAFETY: the caller's promise.
         unsafe {
             let splat = |v: f64| V::splat(v);
-            let big = if FUSED {
-                x.fmadd(splat(INVPIO2), splat(ROUND))
-            } else {
-                x.mul(splat(INVPIO2)).add(splat(ROUND))
-            };
+            let big = madd::<V, FUSED>(x, splat(INVPIO2), splat(ROUND));
             let f = big.sub(splat(ROUND));
             let two_diff = |p: V, q: V| {
                 let s = p.sub(q);
@@ -558,11 +602,7 @@ mod simd {
                     (s, p.sub(s).sub(q))
                 }
             };
-            let t = if FUSED {
-                f.fnmadd(splat(PIO2_1), x)
-            } else {
-                x.sub(f.mul(splat(PIO2_1)))
-            };
+            let t = nmadd::<V, FUSED>(f, splat(PIO2_1), x);
             let (r2, e2) = two_diff(t, f.mul(splat(PIO2_2)));
             let (r3, e3) = two_diff(r2, f.mul(splat(PIO2_3)));
             let tail = f.mul(splat(PIO2_3T)).sub(e2.add(e3));
@@ -587,28 +627,9 @@ mod simd {
         // SAFETY: the caller's promise.
         unsafe {
             let splat = |v: f64| V::splat(v);
-            // a·b + c, c − a·b and a·b − c.
-            let fmadd = |a: V, b: V, c: V| {
-                if FUSED {
-                    a.fmadd(b, c)
-                } else {
-                    a.mul(b).add(c)
-                }
-            };
-            let fnmadd = |a: V, b: V, c: V| {
-                if FUSED {
-                    a.fnmadd(b, c)
-                } else {
-                    c.sub(a.mul(b))
-                }
-            };
-            let fmsub = |a: V, b: V, c: V| {
-                if FUSED {
-                    a.fmsub(b, c)
-                } else {
-                    a.mul(b).sub(c)
-                }
-            };
+            let fmadd = |a, b, c| madd::<V, FUSED>(a, b, c);
+            let fnmadd = |a, b, c| nmadd::<V, FUSED>(a, b, c);
+            let fmsub = |a, b, c| msub::<V, FUSED>(a, b, c);
             let (big, y0, y1) = reduce::<V, FUSED, false>(x);
             // Kernels.
             let z = y0.mul(y0);

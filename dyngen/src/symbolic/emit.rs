@@ -1577,7 +1577,6 @@ fn dispatched(
     let inner = format_ident!("__{}", name);
     let ids: Vec<Ident> = args.iter().map(|(a, _)| format_ident!("{}", a)).collect();
     let tys: Vec<&TokenStream> = args.iter().map(|(_, ty)| *ty).collect();
-    let rt = ret;
     let bound = quote!(::dyngen::nalgebra::RealField + Copy + 'static);
     let worth = inherit || worth_dispatching(body);
     let call = if worth {
@@ -1587,9 +1586,9 @@ fn dispatched(
             struct Call<'a, T>(#(&'a #tys),*);
             impl<T: #bound> ::dyngen::cpu::Body for Call<'_, T> {
                 type Scalar = T;
-                type Out = #rt;
+                type Out = #ret;
                 #[inline(always)]
-                fn run<C: ::dyngen::cpu::Cpu>(self, cpu: C) -> #rt {
+                fn run<C: ::dyngen::cpu::Cpu>(self, cpu: C) -> #ret {
                     let Call(#(#ids),*) = self;
                     #model::#inner(cpu, #(#ids),*)
                 }
@@ -1602,12 +1601,12 @@ fn dispatched(
     let tokens = quote! {
         #[doc = #doc]
         #[inline]
-        pub fn #name_id<T: #bound>(#(#ids: &#tys),*) -> #rt {
+        pub fn #name_id<T: #bound>(#(#ids: &#tys),*) -> #ret {
             #call
         }
         #[doc(hidden)]
         #[inline(always)]
-        pub fn #inner<T: #bound, C: ::dyngen::cpu::Cpu>(cpu: C, #(#ids: &#tys),*) -> #rt {
+        pub fn #inner<T: #bound, C: ::dyngen::cpu::Cpu>(cpu: C, #(#ids: &#tys),*) -> #ret {
             #body
         }
     };

@@ -256,20 +256,28 @@ impl Graph {
         uses
     }
 
-    /// The signed terms (`true` for +) of the maximal sum at `id`: sums and negations
-    /// read only inside it (`uses`, from [`Graph::uses`]) are opened.
+    /// Whether a walk over a maximal sum enters `id`: a sum or negation that is the
+    /// walk's top or is read only there (`uses`, from [`Graph::uses`]).
+    fn opens(&self, uses: &[u32], id: Id, top: bool) -> bool {
+        let sum = matches!(
+            self.nodes[id.0 as usize],
+            Node::Add(..) | Node::Sub(..) | Node::Neg(_)
+        );
+        sum && (top || uses[id.0 as usize] == 1)
+    }
+
+    /// The signed terms (`true` for +) of the maximal sum at `id`: the nodes it
+    /// [opens](Graph::opens) are opened.
     fn sum_leaves(&self, uses: &[u32], id: Id) -> Vec<(Id, bool)> {
         let mut out = Vec::new();
         let mut stack = vec![(id, true, true)];
         while let Some((id, plus, top)) = stack.pop() {
-            let node = &self.nodes[id.0 as usize];
-            let sum = matches!(node, Node::Add(..) | Node::Sub(..) | Node::Neg(_));
-            if !(sum && (top || uses[id.0 as usize] == 1)) {
+            if !self.opens(uses, id, top) {
                 out.push((id, plus));
                 continue;
             }
             // Pushed right to left: the terms come out in the written order.
-            match *node {
+            match self.nodes[id.0 as usize] {
                 Node::Add(a, b) => stack.extend([(b, plus, false), (a, plus, false)]),
                 Node::Sub(a, b) => stack.extend([(b, !plus, false), (a, plus, false)]),
                 Node::Neg(a) => stack.push((a, !plus, false)),

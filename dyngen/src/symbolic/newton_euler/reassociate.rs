@@ -131,13 +131,6 @@ impl Rebuild<'_> {
         t
     }
 
-    fn is_sum(&self, id: Id) -> bool {
-        matches!(
-            self.g.nodes[id.0 as usize],
-            Node::Add(..) | Node::Sub(..) | Node::Neg(_)
-        )
-    }
-
     fn rebuild(&mut self, id: Id) -> Id {
         if let Some(x) = self.memo.get(&id) {
             return *x;
@@ -194,7 +187,7 @@ impl Rebuild<'_> {
     /// The sum at `id` rebuilt in its own order (its leaves through [`Self::rebuild`]),
     /// with the model's times.
     fn as_written(&mut self, id: Id, top: bool) -> Id {
-        if !(top || self.is_sum(id) && self.uses[id.0 as usize] == 1) {
+        if !self.g.opens(&self.uses, id, top) {
             return self.rebuild(id);
         }
         let out = match self.g.nodes[id.0 as usize] {
