@@ -31,8 +31,10 @@ use std::collections::{BTreeMap, HashMap};
 
 mod composite;
 mod reassociate;
+mod schedule;
 pub use composite::{forward_program, mass_program};
 use reassociate::reassociate;
+use schedule::{emission_order, spill_cost, staged};
 
 /// Which terms of τ = M q̈ + C q̇ + g + (rotor) to build.
 #[derive(Clone, Copy, Debug)]
@@ -679,7 +681,8 @@ const PIVOT_ORDERS: u8 = 4;
 /// smallest program, its sums [`reassociate`]d by when their terms are ready if
 /// `latency` (the function's time is its longest dependency chain; not so for the
 /// regressor, whose N·K outputs are independent work, and where the reordering made
-/// Stanford's 4–18 % slower, measured). `None` when the method does not apply
+/// Stanford's 4–18 % slower, measured), in the emission order [`lower`] chooses for
+/// it. `None` when the method does not apply
 /// (parameters inside sines and cosines) or every variant overflows.
 fn smallest(
     st: &Setup,
@@ -692,22 +695,33 @@ fn smallest(
     if !l.trig_pairs.is_empty() {
         return None;
     }
-    (0..2 * PIVOT_ORDERS)
-        .filter_map(|variant| {
-            let pivots = choose_pivots(l, coefficients, variant % PIVOT_ORDERS)?;
-            let mut ne = Ne {
-                g: Graph::new(variant >= PIVOT_ORDERS),
-                l,
-                width: l.nvars() - l.tail,
-                pivots,
-                a_start,
-                lcache: HashMap::new(),
-                column: None,
-            };
-            let outs = build(&mut ne);
-            (!ne.g.overflow).then(|| lower_best(&ne.g, &outs, latency.then_some(2 * l.n)))
-        })
-        .min_by_key(Program::size)
+    let trig = latency.then_some(2 * l.n);
+    // The smallest variant, then its emission order (which does not change sizes).
+    let mut best: Option<(usize, Graph, Vec<Id>)> = None;
+    for variant in 0..2 * PIVOT_ORDERS {
+        let Some(pivots) = choose_pivots(l, coefficients, variant % PIVOT_ORDERS) else {
+            continue;
+        };
+        let mut ne = Ne {
+            g: Graph::new(variant >= PIVOT_ORDERS),
+            l,
+            width: l.nvars() - l.tail,
+            pivots,
+            a_start,
+            lcache: HashMap::new(),
+            column: None,
+        };
+        let outs = build(&mut ne);
+        if ne.g.overflow {
+            continue;
+        }
+        let size = lower_best(&ne.g, &outs, trig, None).size();
+        if best.as_ref().is_none_or(|b| size < b.0) {
+            best = Some((size, ne.g, outs));
+        }
+    }
+    let (_, g, outs) = best?;
+    Some(lower_best(&g, &outs, trig, Some(l.n)))
 }
 
 /// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
@@ -1095,23 +1109,31 @@ fn choose_pivots(
 
 /// The smaller of the program as built and its [`factored`] form, negations folded
 /// ([`Program::fold_negations`]); with `trig` (the number of leading variables that
-/// are sines and cosines), its sums [`reassociate`]d where that costs no operation.
-fn lower_best(g: &Graph, outs: &[Id], trig: Option<usize>) -> Program {
-    let plain = lower(g, outs).fold_negations();
+/// are sines and cosines), its sums [`reassociate`]d where that costs no operation;
+/// emitted depth first, or with `joints` in the order [`lower`] chooses.
+fn lower_best(g: &Graph, outs: &[Id], trig: Option<usize>, joints: Option<usize>) -> Program {
+    // The sizes do not depend on the emission order: it is chosen for the winner only.
+    let plain = lower(g, outs, None).fold_negations();
     let (fg, fouts) = factored(g, outs);
-    let f = lower(&fg, &fouts).fold_negations();
+    let f = lower(&fg, &fouts, None).fold_negations();
     let (best, bg, bouts) = if f.size() < plain.size() {
         (f, &fg, &fouts[..])
     } else {
         (plain, g, outs)
     };
-    let Some(trig) = trig else { return best };
-    let (rg, routs) = reassociate(bg, bouts, trig);
-    let r = lower(&rg, &routs).fold_negations();
-    if r.size() <= best.size() {
-        r
-    } else {
-        best
+    if let Some(trig) = trig {
+        let (rg, routs) = reassociate(bg, bouts, trig);
+        let r = lower(&rg, &routs, None).fold_negations();
+        if r.size() <= best.size() {
+            return match joints {
+                Some(_) => lower(&rg, &routs, joints).fold_negations(),
+                None => r,
+            };
+        }
+    }
+    match joints {
+        Some(_) => lower(bg, bouts, joints).fold_negations(),
+        None => best,
     }
 }
 
@@ -1229,38 +1251,22 @@ impl Factor<'_> {
 }
 
 /// The reachable part of the graph as a program, one temporary per node, the outputs
-/// assigned at the end.
-fn lower(g: &Graph, outs: &[Id]) -> Program {
-    // Emission order: depth first from the outputs (operands just before their first
-    // use), which keeps fewer values alive at once than creation order; it reaches
-    // exactly the live nodes.
-    let mut order: Vec<usize> = Vec::new();
-    let mut placed = vec![false; g.nodes.len()];
-    // (Measured on the Stanford arm: fewer instructions for τ than creation order or
-    // the outputs in reverse.)
-    for o in outs {
-        let mut stack: Vec<(Id, bool)> = vec![(*o, false)];
-        while let Some((id, expanded)) = stack.pop() {
-            let i = id.0 as usize;
-            if placed[i] {
-                continue;
-            }
-            if expanded {
-                placed[i] = true;
-                order.push(i);
-                continue;
-            }
-            stack.push((id, true));
-            match g.nodes[i] {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
-                    stack.push((b, false));
-                    stack.push((a, false));
-                }
-                Node::Neg(a) => stack.push((a, false)),
-                Node::Const(_) | Node::Var(_) => {}
+/// assigned at the end: depth first from the outputs, or, given the number of joints,
+/// whichever of that and the same by stages ([`staged`]) [`spill_cost`] rates lower.
+fn lower(g: &Graph, outs: &[Id], joints: Option<usize>) -> Program {
+    // Why two orders, and what each gave: `schedule`'s module doc.
+    let plain = emission_order(g, outs, &vec![0; g.nodes.len()]);
+    let order = match joints {
+        Some(joints) => {
+            let by_stage = emission_order(g, outs, &staged(g, joints));
+            if spill_cost(g, &by_stage, outs) < spill_cost(g, &plain, outs) {
+                by_stage
+            } else {
+                plain
             }
         }
-    }
+        None => plain,
+    };
     let mut slot_of: Vec<Option<Slot>> = vec![None; g.nodes.len()];
     let mut instrs = Vec::new();
     let mut temps = 0;
