@@ -697,7 +697,7 @@ fn smallest(
     }
     let trig = latency.then_some(2 * l.n);
     // The smallest variant, then its emission order (which does not change sizes).
-    let mut best: Option<(usize, Graph, Vec<Id>)> = None;
+    let mut best: Option<Form> = None;
     for variant in 0..2 * PIVOT_ORDERS {
         let Some(pivots) = choose_pivots(l, coefficients, variant % PIVOT_ORDERS) else {
             continue;
@@ -715,13 +715,13 @@ fn smallest(
         if ne.g.overflow {
             continue;
         }
-        let size = lower_best(&ne.g, &outs, trig, None).size();
-        if best.as_ref().is_none_or(|b| size < b.0) {
-            best = Some((size, ne.g, outs));
+        let form = best_form(ne.g, outs, trig);
+        if best.as_ref().is_none_or(|b| form.size < b.size) {
+            best = Some(form);
         }
     }
-    let (_, g, outs) = best?;
-    Some(lower_best(&g, &outs, trig, Some(l.n)))
+    let best = best?;
+    Some(lower(&best.g, &best.outs, Some(l.n)).fold_negations())
 }
 
 /// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
@@ -1107,34 +1107,49 @@ fn choose_pivots(
     )
 }
 
+/// A program's graph in one of its forms (as built, [`factored`] or [`reassociate`]d),
+/// with the size of its program, negations folded.
+struct Form {
+    g: Graph,
+    outs: Vec<Id>,
+    size: usize,
+}
+
 /// The smaller of the program as built and its [`factored`] form, negations folded
 /// ([`Program::fold_negations`]); with `trig` (the number of leading variables that
-/// are sines and cosines), its sums [`reassociate`]d where that costs no operation;
-/// emitted depth first, or with `joints` in the order [`lower`] chooses.
-fn lower_best(g: &Graph, outs: &[Id], trig: Option<usize>, joints: Option<usize>) -> Program {
-    // The sizes do not depend on the emission order: it is chosen for the winner only.
-    let plain = lower(g, outs, None).fold_negations();
-    let (fg, fouts) = factored(g, outs);
-    let f = lower(&fg, &fouts, None).fold_negations();
-    let (best, bg, bouts) = if f.size() < plain.size() {
-        (f, &fg, &fouts[..])
+/// are sines and cosines), its sums [`reassociate`]d where that costs no operation.
+/// Sizes do not depend on the emission order: [`smallest`] chooses that for the
+/// winning form only.
+fn best_form(g: Graph, outs: Vec<Id>, trig: Option<usize>) -> Form {
+    let size = |g: &Graph, outs: &[Id]| lower(g, outs, None).fold_negations().size();
+    let plain = size(&g, &outs);
+    let (fg, fouts) = factored(&g, &outs);
+    let f = size(&fg, &fouts);
+    let mut best = if f < plain {
+        Form {
+            g: fg,
+            outs: fouts,
+            size: f,
+        }
     } else {
-        (plain, g, outs)
+        Form {
+            g,
+            outs,
+            size: plain,
+        }
     };
     if let Some(trig) = trig {
-        let (rg, routs) = reassociate(bg, bouts, trig);
-        let r = lower(&rg, &routs, None).fold_negations();
-        if r.size() <= best.size() {
-            return match joints {
-                Some(_) => lower(&rg, &routs, joints).fold_negations(),
-                None => r,
+        let (rg, routs) = reassociate(&best.g, &best.outs, trig);
+        let r = size(&rg, &routs);
+        if r <= best.size {
+            best = Form {
+                g: rg,
+                outs: routs,
+                size: r,
             };
         }
     }
-    match joints {
-        Some(_) => lower(bg, bouts, joints).fold_negations(),
-        None => best,
-    }
+    best
 }
 
 /// Distributive factoring of sums: every maximal sum (Add, Sub, Neg nodes used once,

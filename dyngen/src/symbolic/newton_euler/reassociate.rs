@@ -19,7 +19,7 @@
 //! not fused and the model is off; measured there, the result is mixed (README).
 //!
 //! The number of operations is unchanged (a sum of n terms still takes n − 1 binary
-//! operations; [`super::lower_best`] keeps the old form should it ever be smaller);
+//! operations; [`super::best_form`] keeps the old form should it ever be smaller);
 //! the rounding of the sums changes, as any reordering does. Measured on the Stanford
 //! arm: the model's longest chain of τ went from 202 to 130 cycles, of M from 110 to
 //! 82; τ and M took about 0.92× the time, in 885 instructions instead of 898 (τ) with
