@@ -865,35 +865,41 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     let u_expr = ub.linear(&d.potential, a_start);
     let potential_body = finish(d, ub, &["q", "a"], u_expr);
 
-    // regressor: Y_ik = ∂τ_i/∂a_k.
-    let mut yb = Body::new(&vi);
-    let mut y = vec![quote!(T::zero()); n * k];
-    for (i, t) in d.tau.iter().enumerate() {
-        let mut by_a: Vec<(usize, Vec<Term>)> = Vec::new();
-        for term in &t.terms {
-            let (a, rest): (Vec<_>, Vec<_>) = term.vars.iter().partition(|(v, _)| *v >= a_start);
-            let Some(&(av, _)) = a.first() else { continue };
-            let tt = Term {
-                coeff: term.coeff,
-                vars: rest,
-            };
-            match by_a.iter_mut().find(|(kk, _)| *kk == av) {
-                Some((_, ts)) => ts.push(tt),
-                None => by_a.push((av, vec![tt])),
+    // regressor from the expanded τ: Y_ik = ∂τ_i/∂a_k. Built only where it is emitted
+    // (no Newton–Euler regressor, or DYNGEN_EMITTER=monomial): for the Panda it took
+    // 5 of the macro's 12 s, for an unused body.
+    let expanded_regressor = || {
+        let mut yb = Body::new(&vi);
+        let mut y = vec![quote!(T::zero()); n * k];
+        for (i, t) in d.tau.iter().enumerate() {
+            let mut by_a: Vec<(usize, Vec<Term>)> = Vec::new();
+            for term in &t.terms {
+                let (a, rest): (Vec<_>, Vec<_>) =
+                    term.vars.iter().partition(|(v, _)| *v >= a_start);
+                let Some(&(av, _)) = a.first() else { continue };
+                let tt = Term {
+                    coeff: term.coeff,
+                    vars: rest,
+                };
+                match by_a.iter_mut().find(|(kk, _)| *kk == av) {
+                    Some((_, ts)) => ts.push(tt),
+                    None => by_a.push((av, vec![tt])),
+                }
+            }
+            for (av, ts) in by_a {
+                y[i * k + (av - a_start)] = yb.poly(&ts);
             }
         }
-        for (av, ts) in by_a {
-            y[i * k + (av - a_start)] = yb.poly(&ts);
-        }
-    }
-    let y_matrix = {
-        let cols: Vec<TokenStream> = (0..k)
-            .map(|kk| {
-                let col: Vec<&TokenStream> = (0..n).map(|i| &y[i * k + kk]).collect();
-                quote!([#(#col),*])
-            })
-            .collect();
-        quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
+        let y_matrix = {
+            let cols: Vec<TokenStream> = (0..k)
+                .map(|kk| {
+                    let col: Vec<&TokenStream> = (0..n).map(|i| &y[i * k + kk]).collect();
+                    quote!([#(#col),*])
+                })
+                .collect();
+            quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
+        };
+        finish(d, yb, &["q", "qd", "qdd"], y_matrix)
     };
     let nle_body = program_body(
         d,
@@ -967,7 +973,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
                 .collect();
             quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
         }),
-        _ => finish(d, yb, &["q", "qd", "qdd"], y_matrix),
+        _ => expanded_regressor(),
     };
 
     // model()

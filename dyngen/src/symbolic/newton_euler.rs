@@ -27,7 +27,8 @@ use super::ring::{Layout, Poly};
 use super::setup::{JointPolys, Setup};
 use super::spec::Ratio;
 use crate::model::{Convention, JointKind};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 mod composite;
 mod reassociate;
@@ -35,6 +36,63 @@ mod schedule;
 pub use composite::{forward_program, mass_program};
 use reassociate::reassociate;
 use schedule::{emission_order, spill_cost, staged};
+
+/// A hash map under [`FxHasher`]: the graphs and memos here are keyed by node ids
+/// and monomials and looked up millions of times per derivation.
+type HashMap<K, V> = std::collections::HashMap<K, V, BuildHasherDefault<FxHasher>>;
+
+/// The Fx hash (rustc's own): per 8 bytes, h = (rotl(h, 5) ⊕ x) · 0x517cc1b727220a95.
+/// Not resistant to chosen collisions, which do not matter here (the keys come from
+/// the user's own robot); SipHash, the default, took 12 % of Stanford's derivation.
+#[derive(Default, Clone, Copy)]
+struct FxHasher(u64);
+
+impl FxHasher {
+    #[inline]
+    fn add(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+}
+
+impl Hasher for FxHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.add(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        let rest = chunks.remainder();
+        if !rest.is_empty() {
+            let mut b = [0u8; 8];
+            b[..rest.len()].copy_from_slice(rest);
+            self.add(u64::from_le_bytes(b));
+        }
+    }
+    #[inline]
+    fn write_u8(&mut self, x: u8) {
+        self.add(x.into());
+    }
+    #[inline]
+    fn write_u16(&mut self, x: u16) {
+        self.add(x.into());
+    }
+    #[inline]
+    fn write_u32(&mut self, x: u32) {
+        self.add(x.into());
+    }
+    #[inline]
+    fn write_u64(&mut self, x: u64) {
+        self.add(x);
+    }
+    #[inline]
+    fn write_usize(&mut self, x: usize) {
+        self.add(x as u64);
+    }
+    #[inline]
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
 
 /// Which terms of τ = M q̈ + C q̇ + g + (rotor) to build.
 #[derive(Clone, Copy, Debug)]
@@ -78,7 +136,7 @@ impl Graph {
     fn new(canonical: bool) -> Graph {
         let mut g = Graph {
             nodes: Vec::new(),
-            index: HashMap::new(),
+            index: HashMap::default(),
             overflow: false,
             canonical,
         };
@@ -345,6 +403,8 @@ struct Ne<'a> {
     pivots: BTreeMap<Mono, Vec<(usize, Ratio)>>,
     a_start: usize,
     lcache: HashMap<Mono, Id>,
+    /// A monomial buffer for [`Ne::apply`].
+    scratch: Mono,
     /// Regressor column k: L with a = e_k (constants instead of a-combinations).
     column: Option<usize>,
 }
@@ -479,7 +539,7 @@ impl Ne<'_> {
     }
 
     /// L(μ) as a node: the pivot's combination of a_k, or zero.
-    fn ell(&mut self, mu: &Mono) -> Id {
+    fn ell(&mut self, mu: &[u16]) -> Id {
         if let Some(id) = self.lcache.get(mu) {
             return *id;
         }
@@ -503,7 +563,7 @@ impl Ne<'_> {
                 acc
             }
         };
-        self.lcache.insert(mu.clone(), id);
+        self.lcache.insert(mu.to_vec(), id);
         id
     }
 
@@ -517,14 +577,18 @@ impl Ne<'_> {
     /// L_λ(x) = Σ_ν L(λν) x_ν.
     fn apply(&mut self, lambda: &Mono, x: &G) -> Id {
         let mut acc = ZERO;
+        // λν in one reused buffer: this loop is the derivation's hottest.
+        let mut mu = std::mem::take(&mut self.scratch);
         for (nu, xn) in x {
-            let mu = mono_add(lambda, nu);
+            mu.clear();
+            mu.extend(lambda.iter().zip(nu).map(|(a, b)| a + b));
             let l = self.ell(&mu);
             if l != ZERO {
                 let t = self.g.mul(l, *xn);
                 acc = self.g.add(acc, t);
             }
         }
+        self.scratch = mu;
         acc
     }
 
@@ -567,18 +631,18 @@ struct Link {
 
 type Wrench = ([Id; 3], [Id; 3]);
 
-struct Backward<'a, 'b> {
+struct Backward<'a, 'b, 'c> {
     ne: &'a mut Ne<'b>,
-    links: Vec<Link>,
+    links: &'c [Link],
     convention: Convention,
     memo: HashMap<(usize, Mono), Wrench>,
 }
 
-impl Backward<'_, '_> {
+impl Backward<'_, '_, '_> {
     /// R (3×3 graded) times the child's carried vector, under shift λ:
     /// Σ_m Σ_ρ R_km,ρ · v^{λρ}_m.
     fn rot_carried(&mut self, child: usize, lambda: &Mono, moment: bool) -> [Id; 3] {
-        let r = self.links[child].r.clone();
+        let r = &self.links[child].r;
         let mut out = [ZERO; 3];
         for (k, row) in r.iter().enumerate() {
             let mut acc = ZERO;
@@ -614,10 +678,9 @@ impl Backward<'_, '_> {
         if !self.ne.useful(lambda) {
             return ([ZERO; 3], [ZERO; 3]);
         }
-        let force = self.links[i].force.clone();
-        let moment = self.links[i].moment.clone();
-        let mut f = self.ne.apply_v(lambda, &force);
-        let mut n = self.ne.apply_v(lambda, &moment);
+        let link = &self.links[i];
+        let mut f = self.ne.apply_v(lambda, &link.force);
+        let mut n = self.ne.apply_v(lambda, &link.moment);
         let has_child = i + 1 < self.links.len();
         match self.convention {
             Convention::Standard => {
@@ -669,7 +732,7 @@ impl Backward<'_, '_> {
 pub fn program(st: &Setup, coefficients: &[Poly], a_start: usize, terms: Terms) -> Option<Program> {
     smallest(st, coefficients, a_start, true, |ne| {
         let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
-        taus(ne, links, st.convention)
+        taus(ne, &links, st.convention)
     })
 }
 
@@ -708,7 +771,8 @@ fn smallest(
             width: l.nvars() - l.tail,
             pivots,
             a_start,
-            lcache: HashMap::new(),
+            lcache: HashMap::default(),
+            scratch: Mono::new(),
             column: None,
         };
         let outs = build(&mut ne);
@@ -725,14 +789,14 @@ fn smallest(
 }
 
 /// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
-fn taus(ne: &mut Ne, links: Vec<Link>, convention: Convention) -> Vec<Id> {
+fn taus(ne: &mut Ne, links: &[Link], convention: Convention) -> Vec<Id> {
     let width = ne.width;
     let n = links.len();
     let mut bw = Backward {
         ne,
         links,
         convention,
-        memo: HashMap::new(),
+        memo: HashMap::default(),
     };
     let unit = vec![0u16; width];
     let mut outs = Vec::with_capacity(n);
@@ -741,7 +805,7 @@ fn taus(ne: &mut Ne, links: Vec<Link>, convention: Convention) -> Vec<Id> {
         let tau = match convention {
             Convention::Standard => {
                 // Joint axis z_{i−1} in frame i: the last row of R.
-                let axis = bw.links[i].r[2].clone();
+                let axis = &bw.links[i].r[2];
                 let mut acc = ZERO;
                 for (k, comp) in axis.iter().enumerate() {
                     for (rho, x) in comp {
@@ -764,8 +828,7 @@ fn taus(ne: &mut Ne, links: Vec<Link>, convention: Convention) -> Vec<Id> {
                 }
             }
         };
-        let rotor = bw.links[i].rotor.clone();
-        let r = bw.ne.apply(&unit, &rotor);
+        let r = bw.ne.apply(&unit, &bw.links[i].rotor);
         outs.push(bw.ne.g.add(tau, r));
     }
     outs
@@ -789,13 +852,13 @@ pub fn matrix_program(
     };
     smallest(st, coefficients, a_start, true, |ne| {
         let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
-        let outs = taus(ne, links, st.convention);
+        let outs = taus(ne, &links, st.convention);
         let n = outs.len();
         let half = ne.g.konst(Ratio::new(1, 2));
         let mut m = vec![ZERO; n * n];
         for j in 0..n {
             let var = if coriolis { l.qd(j) } else { l.qdd(j) };
-            let mut memo = HashMap::new();
+            let mut memo = HashMap::default();
             for i in 0..n {
                 if !coriolis && i > j {
                     continue;
@@ -829,7 +892,7 @@ pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> O
         for k in 0..coefficients.len().min(columns) {
             ne.column = Some(k);
             ne.lcache.clear();
-            let t = taus(ne, links.clone(), st.convention);
+            let t = taus(ne, &links, st.convention);
             for (i, id) in t.into_iter().enumerate() {
                 outs[i * columns + k] = id;
             }
@@ -1163,7 +1226,7 @@ fn factored(g: &Graph, outs: &[Id]) -> (Graph, Vec<Id>) {
         g,
         uses,
         ng: Graph::new(g.canonical),
-        memo: HashMap::new(),
+        memo: HashMap::default(),
     };
     let nouts = outs.iter().map(|o| f.rebuild(*o)).collect();
     (f.ng, nouts)

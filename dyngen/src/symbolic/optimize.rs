@@ -125,21 +125,37 @@ pub struct Chains {
     pub uses: Vec<Vec<(usize, usize)>>,
     /// For each instruction and operand, the instruction whose result it reads.
     pub def_of: Vec<Vec<Option<usize>>>,
-    writes: std::collections::HashMap<(u8, usize), Vec<usize>>,
+    /// The instructions writing each slot, in order, indexed by [`Chains::index`].
+    writes: Vec<Vec<usize>>,
+    /// Temporaries before outputs in that index.
+    temps: usize,
 }
 
 impl Chains {
     /// The chains of `p`.
     pub fn new(p: &Program) -> Chains {
         let n = p.instrs.len();
+        // Slots indexed densely (temporaries, then outputs): these chains are built
+        // for every candidate program of a derivation, and hashing was their cost.
+        let (mut temps, mut outs) = (p.temps, p.outputs);
+        for ins in &p.instrs {
+            for s in reads(&ins.op).into_iter().chain([&ins.out]) {
+                match written(s) {
+                    Some((0, i)) => temps = temps.max(i + 1),
+                    Some((_, i)) => outs = outs.max(i + 1),
+                    None => {}
+                }
+            }
+        }
+        let index = |w: (u8, usize)| if w.0 == 0 { w.1 } else { temps + w.1 };
         let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
         let mut def_of = Vec::with_capacity(n);
-        let mut last: std::collections::HashMap<(u8, usize), usize> = Default::default();
-        let mut writes: std::collections::HashMap<(u8, usize), Vec<usize>> = Default::default();
+        let mut last: Vec<Option<usize>> = vec![None; temps + outs];
+        let mut writes: Vec<Vec<usize>> = vec![Vec::new(); temps + outs];
         for (j, ins) in p.instrs.iter().enumerate() {
             let mut seen = Vec::new();
             for (k, s) in reads(&ins.op).into_iter().enumerate() {
-                let d = written(s).and_then(|w| last.get(&w).copied());
+                let d = written(s).and_then(|w| last[index(w)]);
                 if let Some(d) = d {
                     uses[d].push((j, k));
                 }
@@ -147,19 +163,27 @@ impl Chains {
             }
             def_of.push(seen);
             if let Some(w) = written(&ins.out) {
-                last.insert(w, j);
-                writes.entry(w).or_default().push(j);
+                last[index(w)] = Some(j);
+                writes[index(w)].push(j);
             }
         }
-        for (w, d) in &last {
-            if w.0 == 1 {
-                uses[*d].push((usize::MAX, 0));
-            }
+        for d in last[temps..].iter().flatten() {
+            uses[*d].push((usize::MAX, 0));
         }
         Chains {
             uses,
             def_of,
             writes,
+            temps,
+        }
+    }
+
+    /// Index of a written slot in [`Chains::writes`].
+    fn index(&self, w: (u8, usize)) -> usize {
+        if w.0 == 0 {
+            w.1
+        } else {
+            self.temps + w.1
         }
     }
 
@@ -167,7 +191,7 @@ impl Chains {
     pub fn overwritten(&self, s: &Slot, from: usize, to: usize) -> bool {
         written(s).is_some_and(|w| {
             self.writes
-                .get(&w)
+                .get(self.index(w))
                 .is_some_and(|at| at.iter().any(|&i| i > from && i < to))
         })
     }

@@ -335,7 +335,7 @@ pub fn forward_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Opt
     smallest(st, coefficients, a_start, true, |ne| {
         let mut outs = mass_outputs(ne, st);
         let links = forward(ne, &st.joints, &st.gravity, st.convention, bias);
-        outs.extend(taus(ne, links, st.convention));
+        outs.extend(taus(ne, &links, st.convention));
         outs
     })
 }
@@ -369,8 +369,8 @@ fn mass_outputs(ne: &mut Ne, st: &Setup) -> Vec<Id> {
         r,
         offset,
         own,
-        memo: HashMap::new(),
-        src_memo: HashMap::new(),
+        memo: HashMap::default(),
+        src_memo: HashMap::default(),
     };
     let unit = crb.ne.zero_mono();
     let mut m = vec![ZERO; n * n];
@@ -379,7 +379,7 @@ fn mass_outputs(ne: &mut Ne, st: &Setup) -> Vec<Id> {
             crb: &mut crb,
             kinds: &kinds,
             j,
-            memo: HashMap::new(),
+            memo: HashMap::default(),
         };
         for k in (0..=j).rev() {
             let (f, nn) = col.wrench(k, &unit);

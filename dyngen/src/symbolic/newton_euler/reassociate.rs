@@ -46,8 +46,8 @@ pub(super) fn reassociate(g: &Graph, outs: &[Id], trig: usize) -> (Graph, Vec<Id
         // rebuilt once, and a canonical orientation would leave signs where the new
         // order cannot absorb them.
         ng: Graph::new(false),
-        memo: HashMap::new(),
-        ready: HashMap::new(),
+        memo: HashMap::default(),
+        ready: HashMap::default(),
         trig,
     };
     let nouts = outs
