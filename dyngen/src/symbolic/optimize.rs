@@ -419,6 +419,44 @@ mod tests {
         Instr { out, op }
     }
 
+    /// The chains index slots densely, sized by scanning the program: a program whose
+    /// `temps` and `outputs` understate its slots gets the same chains as with them
+    /// right, and the chains follow slots that are written twice.
+    #[test]
+    fn chains_size_their_slots_from_the_program() {
+        use Slot::{Out as O, Temp as T, Var as V};
+        let instrs = vec![
+            ins(T(3), Op::Neg(V(0))),
+            ins(O(2), Op::Sub(V(1), T(3))),
+            ins(T(3), Op::Mul(vec![V(0), V(1)])),
+            ins(O(0), Op::Assign(T(3))),
+        ];
+        let right = Program {
+            instrs: instrs.clone(),
+            temps: 4,
+            outputs: 3,
+        };
+        let under = Program {
+            instrs,
+            temps: 0,
+            outputs: 0,
+        };
+        let (a, b) = (Chains::new(&right), Chains::new(&under));
+        assert_eq!(a.uses, b.uses);
+        assert_eq!(a.def_of, b.def_of);
+        // −v0 is read by the difference; the second w3 by the copy into o0.
+        assert_eq!(a.uses[0], vec![(1, 1)]);
+        assert_eq!(a.uses[2], vec![(3, 0)]);
+        assert_eq!(a.def_of[3], vec![Some(2)]);
+        // o2 and o0 are final values.
+        assert_eq!(a.uses[1], vec![(usize::MAX, 0)]);
+        assert_eq!(a.uses[3], vec![(usize::MAX, 0)]);
+        // w3 is rewritten at instruction 2: between 0 and 3, not between 0 and 2.
+        assert!(a.overwritten(&T(3), 0, 3) && b.overwritten(&T(3), 0, 3));
+        assert!(!a.overwritten(&T(3), 0, 2) && !b.overwritten(&T(3), 0, 2));
+        assert!(!a.overwritten(&V(0), 0, 3));
+    }
+
     /// The patterns of Symbolica's exports (slots reused, negations in place, an
     /// output negated and then overwritten) and of the Newton–Euler programs: the
     /// folded program computes the same outputs with fewer negations, and leaves
