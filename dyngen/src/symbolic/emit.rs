@@ -179,19 +179,7 @@ impl<'a> Body<'a> {
 
     /// An entry linear in the coefficients: Σ_k a_k · P_k(q, q̇, q̈).
     fn linear(&mut self, p: &PolyData, a_start: usize) -> TokenStream {
-        let mut by_a: Vec<(usize, Vec<Term>)> = Vec::new();
-        for t in &p.terms {
-            let (a, rest): (Vec<_>, Vec<_>) = t.vars.iter().partition(|(v, _)| *v >= a_start);
-            let key = a.first().map(|(v, _)| *v).unwrap_or(usize::MAX);
-            let term = Term {
-                coeff: t.coeff,
-                vars: rest,
-            };
-            match by_a.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, ts)) => ts.push(term),
-                None => by_a.push((key, vec![term])),
-            }
-        }
+        let by_a = by_coefficient(p, a_start);
         if by_a.is_empty() {
             return self.zero();
         }
@@ -624,6 +612,26 @@ pub fn tail_name(t: &TailVar) -> String {
     }
 }
 
+/// The terms of an entry linear in the coefficients, grouped by the coefficient a_k
+/// they carry (its variable index; `usize::MAX` for terms without one), with a_k
+/// removed, groups in order of first appearance: p = Σ_k a_k · P_k.
+fn by_coefficient(p: &PolyData, a_start: usize) -> Vec<(usize, Vec<Term>)> {
+    let mut by_a: Vec<(usize, Vec<Term>)> = Vec::new();
+    for t in &p.terms {
+        let (a, rest): (Vec<_>, Vec<_>) = t.vars.iter().partition(|(v, _)| *v >= a_start);
+        let key = a.first().map(|(v, _)| *v).unwrap_or(usize::MAX);
+        let term = Term {
+            coeff: t.coeff,
+            vars: rest,
+        };
+        match by_a.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, ts)) => ts.push(term),
+            None => by_a.push((key, vec![term])),
+        }
+    }
+    by_a
+}
+
 /// All generated items.
 pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     let lap_start = std::time::Instant::now();
@@ -872,21 +880,11 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         let mut yb = Body::new(&vi);
         let mut y = vec![quote!(T::zero()); n * k];
         for (i, t) in d.tau.iter().enumerate() {
-            let mut by_a: Vec<(usize, Vec<Term>)> = Vec::new();
-            for term in &t.terms {
-                let (a, rest): (Vec<_>, Vec<_>) =
-                    term.vars.iter().partition(|(v, _)| *v >= a_start);
-                let Some(&(av, _)) = a.first() else { continue };
-                let tt = Term {
-                    coeff: term.coeff,
-                    vars: rest,
-                };
-                match by_a.iter_mut().find(|(kk, _)| *kk == av) {
-                    Some((_, ts)) => ts.push(tt),
-                    None => by_a.push((av, vec![tt])),
+            // Terms without a coefficient (key usize::MAX) are not in Y.
+            for (av, ts) in by_coefficient(t, a_start) {
+                if av == usize::MAX {
+                    continue;
                 }
-            }
-            for (av, ts) in by_a {
                 y[i * k + (av - a_start)] = yb.poly(&ts);
             }
         }
