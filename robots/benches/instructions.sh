@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Instructions per call (callgrind) of the generated Stanford functions, sin/cos
-# included: the difference between 100000 calls and none, divided by 100000.
+# included: inside the call alone, and per iteration of the calling loop.
 # Needs valgrind. Not part of CI.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -16,13 +16,18 @@ else
 fi
 calls=100000
 total() {
-    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" "$1" "$2" 2>&1 \
+    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 \
         | sed -n 's/.*Collected : *\([0-9]*\).*/\1/p'
 }
-echo "| function | instructions per call |"
-echo "| --- | ---: |"
+# Two figures per function: the instructions inside the (never inlined) call alone,
+# counted with callgrind's --toggle-collect, and a whole loop iteration (the call,
+# the choice of function by name, the escape of the result), the difference of
+# 100000 calls and none.
+echo "| function | instructions per call | per loop iteration |"
+echo "| --- | ---: | ---: |"
 for f in inverse_dynamics mass_matrix gravity coriolis_vector forward_dynamics sin_cos; do
-    base=$(total "$f" 0)
-    full=$(total "$f" "$calls")
-    echo "| \`$f\` | $(( (full - base) / calls )) |"
+    inside=$(total --toggle-collect="instructions::measured::$f" "$bin" "$f" "$calls")
+    base=$(total "$bin" "$f" 0)
+    full=$(total "$bin" "$f" "$calls")
+    echo "| \`$f\` | $(( inside / calls )) | $(( (full - base) / calls )) |"
 done

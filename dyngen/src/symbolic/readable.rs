@@ -173,7 +173,9 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         x.abs()
     };
     // Each monomial as (joint, a, b) and its degree; the common denominator.
-    let mut monomials: Vec<(Vec<(usize, u16, u16)>, u32, Ratio)> = Vec::with_capacity(poly.len());
+    // (joint, power of its sine, power of its cosine) per joint, the degree, the coefficient.
+    type Monomial = (Vec<(usize, u16, u16)>, u32, Ratio);
+    let mut monomials: Vec<Monomial> = Vec::with_capacity(poly.len());
     let mut den: i128 = 1;
     for (mono, coeff) in poly {
         let mut joints: Vec<(usize, u16, u16)> = Vec::new();
@@ -216,15 +218,15 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         open.clear();
         open.push(true);
         for &(j, a, b) in joints {
-            if !tables.contains_key(&(a, b)) {
-                tables.insert((a, b), table(a, b)?);
-            }
-            let t = &tables[&(a, b)];
+            let t = match tables.entry((a, b)) {
+                std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
+                std::collections::btree_map::Entry::Vacant(e) => e.insert(table(a, b)?),
+            };
             nkeys.clear();
             nvals.clear();
             nopen.clear();
             for (e, v) in vals.iter().enumerate() {
-                for &(k, g) in t {
+                for &(k, g) in t.iter() {
                     // A first nonzero entry that is negative: the conjugate's half.
                     if open[e] && k < 0 {
                         continue;
