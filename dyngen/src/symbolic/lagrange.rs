@@ -11,25 +11,39 @@ use super::setup::JointPolys;
 /// T_i = ½ m vᵀv + m r_c·(v × ω) + ½ ωᵀ I_c ω + ½ m (|r_c|² |ω|² − (r_c·ω)²):
 /// the same polynomial, but the large products v·v and v × ω never carry r_c, so far
 /// fewer terms are multiplied than in |v_c|² (Panda: most of the derivation time).
+///
+/// Reduction modulo s² + c² − 1 is linear, so it is applied to the small pieces that
+/// need it (v·v, the components of v × ω, the products ω_a ω_b) before they are
+/// multiplied by parameters, and once more to the sum, where it finds nothing left
+/// to do (unless a parameter itself carries a sine or cosine). Reducing each link's
+/// whole T_i instead took 1.35 of the Panda's 1.9 s, against 0.4 s for its pieces.
 pub fn kinetic_energy(l: &Layout, joints: &[JointPolys], motion: &[LinkMotion]) -> Poly {
     let half = l.rational(1, 2);
+    let two = l.rational(2, 1);
     let mut t = l.zero();
     for (j, m) in joints.iter().zip(motion) {
         let (w, v, c) = (&m.omega, &m.v, &j.com);
         let [xx, yy, zz, xy, xz, yz] = &j.inertia;
-        let iw: V3 = [
-            &(&(xx * &w[0]) + &(xy * &w[1])) + &(xz * &w[2]),
-            &(&(xy * &w[0]) + &(yy * &w[1])) + &(yz * &w[2]),
-            &(&(xz * &w[0]) + &(yz * &w[1])) + &(zz * &w[2]),
-        ];
+        // ω_a ω_b, reduced, a ≤ b.
+        let ww_ab = |a: usize, b: usize| l.reduce(&(&w[a] * &w[b]));
+        let (w00, w11, w22) = (ww_ab(0, 0), ww_ab(1, 1), ww_ab(2, 2));
+        let (w01, w02, w12) = (ww_ab(0, 1), ww_ab(0, 2), ww_ab(1, 2));
+        let ww = &(&w00 + &w11) + &w22;
+        // ωᵀ I ω
+        let wiw = &(&(&(xx * &w00) + &(yy * &w11)) + &(zz * &w22))
+            + &(&(&(&(xy * &w01) + &(xz * &w02)) + &(yz * &w12)) * &two);
+        // (r_c·ω)²
+        let cw2 = &(&(&(&(&c[0] * &c[0]) * &w00) + &(&(&c[1] * &c[1]) * &w11))
+            + &(&(&c[2] * &c[2]) * &w22))
+            + &(&(&(&(&(&c[0] * &c[1]) * &w01) + &(&(&c[0] * &c[2]) * &w02))
+                + &(&(&c[1] * &c[2]) * &w12))
+                * &two);
+        let parallel = &(&dot(c, c) * &ww) - &cw2;
         let vv = l.reduce(&dot(v, v));
-        let vxw = cross(v, w);
-        let ww = l.reduce(&dot(w, w));
-        let cw = dot(c, w);
-        let parallel = &(&dot(c, c) * &ww) - &(&cw * &cw);
-        let twice = &(&(&j.mass * &(&vv + &parallel)) + &dot(w, &iw))
-            + &(&(&j.mass * &dot(c, &vxw)) * &l.rational(2, 1));
-        t = &t + &l.reduce(&(&half * &twice));
+        let vxw = cross(v, w).map(|x| l.reduce(&x));
+        let twice =
+            &(&(&j.mass * &(&vv + &parallel)) + &wiw) + &(&(&j.mass * &dot(c, &vxw)) * &two);
+        t = &t + &(&half * &twice);
     }
     l.reduce(&t)
 }
