@@ -172,8 +172,8 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         }
         x.abs()
     };
-    // Each monomial as (joint, a, b) and its degree; the common denominator.
-    // (joint, power of its sine, power of its cosine) per joint, the degree, the coefficient.
+    // Each monomial as (joint, power of its sine, power of its cosine) per joint, its
+    // degree and its coefficient; the common denominator of all of them.
     type Monomial = (Vec<(usize, u16, u16)>, u32, Ratio);
     let mut monomials: Vec<Monomial> = Vec::with_capacity(poly.len());
     let mut den: i128 = 1;
@@ -275,9 +275,13 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
             ));
         }
     }
+    // A fixed order (the map's is not).
+    out.sort_by(|x, y| x.0.cmp(&y.0));
     Some(out)
 }
 
+/// Order of factors: constant first, then by order (Σ|n_i| or total degree), earlier
+/// joints first, cos before sin, harmonics before products.
 fn factor_key(f: &Factor) -> (u32, u8, Vec<i64>, u8) {
     match f {
         Factor::One => (0, 0, Vec::new(), 0),
