@@ -444,20 +444,10 @@ pub fn poly_text(p: &PolyData, name: &dyn Fn(usize) -> String) -> String {
 /// Text of an entry linear in the coefficients, collected by a_k in order:
 /// e.g. `a1 + 2*a2*c2` or `a4*c1 + a5*(c1*c2 - s1*s2)`.
 pub fn linear_text(d: &Derivation, p: &PolyData) -> String {
-    let a_start = d.a_start();
-    let mut groups: Vec<(usize, PolyData)> = Vec::new();
-    for t in &p.terms {
-        let (a, rest): (Vec<_>, Vec<_>) = t.vars.iter().partition(|(v, _)| *v >= a_start);
-        let key = a.first().map(|(v, _)| *v).unwrap_or(usize::MAX);
-        let term = Term {
-            coeff: t.coeff,
-            vars: rest,
-        };
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, g)) => g.terms.push(term),
-            None => groups.push((key, PolyData { terms: vec![term] })),
-        }
-    }
+    let mut groups: Vec<(usize, PolyData)> = by_coefficient(p, d.a_start())
+        .into_iter()
+        .map(|(k, terms)| (k, PolyData { terms }))
+        .collect();
     groups.sort_by_key(|(k, _)| *k);
     if groups.is_empty() {
         return "0".into();

@@ -173,8 +173,9 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         x.abs()
     };
     // Each monomial as (joint, power of its sine, power of its cosine) per joint, its
-    // degree and its coefficient; the common denominator of all of them.
-    type Monomial = (Vec<(usize, u16, u16)>, u32, Ratio);
+    // denominator (the coefficient's times 2^degree) and its coefficient; the common
+    // denominator of all of them.
+    type Monomial = (Vec<(usize, u16, u16)>, i128, Ratio);
     let mut monomials: Vec<Monomial> = Vec::with_capacity(poly.len());
     let mut den: i128 = 1;
     for (mono, coeff) in poly {
@@ -197,9 +198,11 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
             degree += u32::from(e);
         }
         joints.sort_unstable();
-        let d = coeff.den.checked_mul(1i128.checked_shl(degree)?)?;
+        // 2^degree, positive (a shift by 127 would give i128::MIN).
+        let power = 1i128.checked_shl(degree).filter(|x| *x > 0)?;
+        let d = coeff.den.checked_mul(power)?;
         den = den.checked_mul(d / gcd(den, d))?;
-        monomials.push((joints, degree, *coeff));
+        monomials.push((joints, d, *coeff));
     }
     let mut tables: BTreeMap<(u16, u16), Vec<(i32, Gauss)>> = BTreeMap::new();
     let mut total: std::collections::HashMap<Box<[i32]>, Gauss> = std::collections::HashMap::new();
@@ -209,8 +212,8 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         (Vec::<i32>::new(), Vec::<Gauss>::new(), Vec::<bool>::new());
     let (mut nkeys, mut nvals, mut nopen) =
         (Vec::<i32>::new(), Vec::<Gauss>::new(), Vec::<bool>::new());
-    for (joints, degree, coeff) in &monomials {
-        let scale = den / (coeff.den.checked_mul(1i128.checked_shl(*degree)?)?);
+    for (joints, d, coeff) in &monomials {
+        let scale = den / d;
         keys.clear();
         keys.resize(n, 0);
         vals.clear();
