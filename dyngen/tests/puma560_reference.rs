@@ -2,8 +2,8 @@
 //! Peter Corke's Robotics Toolbox for Python (`rtb.models.DH.Puma560()`, motor inertia,
 //! gearing and friction switched off), at 50 states.
 //!
-//! The data file is `shared/reference/puma560.json` next to the workspace (schema
-//! `rtb-dh-oracle/1`, see the README there). Its conventions are the ones of
+//! The data file is `tests/data/puma560.json` in this repository (schema
+//! `rtb-dh-oracle/1`, see `tests/data/README.md`). Its conventions are the ones of
 //! [`dyngen::Model`]: standard DH, centres of mass and inertias (about the centre of
 //! mass) in the link frame, gravity as an acceleration in the base frame, τ = M·q̈ + C·q̇ + g.
 
@@ -14,7 +14,7 @@ use serde_json::Value;
 
 const REFERENCE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/reference/puma560.json"
+    "/../tests/data/puma560.json"
 );
 
 /// Relative tolerance, relative to the largest entry of the reference quantity.

@@ -1,7 +1,7 @@
 //! The PUMA 560 (Unimation), standard DH, as in Corke's Robotics Toolbox
 //! (`models.DH.Puma560()`), fully symbolic: lengths d₁, a₂, d₃, a₃, d₄ and every
 //! link's mass, centre of mass and inertia tensor are parameters.
-//! [`rtb_params`] gives the toolbox's numbers, which `../shared/reference/puma560.json`
+//! [`rtb_params`] gives the toolbox's numbers, which `tests/data/puma560.json`
 //! was computed with.
 
 use dyngen_macros::dynamics;

@@ -1,5 +1,5 @@
 """Writes stanford_rtb.json: the Stanford arm computed by Peter Corke's Robotics
-Toolbox for Python, in the schema of ../shared/reference/puma560.json.
+Toolbox for Python, in the schema of puma560.json (README.md here).
 
 Run by hand (not in CI):  pip install roboticstoolbox-python && python3 rtb_stanford.py
 Motor inertia Jm = 0, gear ratio G = 1, friction B = 0, Tc = 0 on every link, so the

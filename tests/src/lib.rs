@@ -339,7 +339,7 @@ pub fn energy_balance_scaled<R: Dynamics<N, K>, const N: usize, const K: usize>(
 }
 
 /// Worst relative errors of a generated model against an outside fixture in the
-/// `rtb-dh-oracle/1` schema (`../shared/reference/README.md`): τ, M, g, C q̇.
+/// `rtb-dh-oracle/1` schema (`tests/data/README.md`): τ, M, g, C q̇.
 pub fn against_fixture<R: Dynamics<N, K>, const N: usize, const K: usize>(
     path: &str,
     params: &R::Params,

@@ -277,16 +277,16 @@ robot_tests!(
 );
 
 #[test]
-fn puma560_matches_the_shared_reference() {
+fn puma560_matches_the_toolbox_reference() {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/reference/puma560.json"
+        "/data/puma560.json"
     );
     let w = against_fixture::<robots::Puma560, 6, { robots::Puma560::K }>(
         path,
         &robots::puma560::rtb_params(),
     );
-    eprintln!("PUMA 560 vs shared/reference: {w:?}");
+    eprintln!("PUMA 560 vs tests/data/puma560.json: {w:?}");
     assert!(
         w.mass <= 1e-9 && w.gravity <= 1e-9 && w.coriolis <= 1e-9 && w.tau <= 1e-9,
         "{w:?}"
