@@ -5,7 +5,8 @@
 use crate::standalone::CountRow;
 use dyngen::model::JointKind;
 use dyngen::symbolic::readable::{self, Style};
-use dyngen::symbolic::{emit, Derivation, PolyData};
+use dyngen::symbolic::text::{latexify, poly_text, tail_name};
+use dyngen::symbolic::{Derivation, PolyData};
 
 /// Output format.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -101,10 +102,10 @@ impl Report<'_> {
 
     fn coefficient(&self, k: usize) -> String {
         let d = self.d;
-        let text = emit::poly_text(&d.coefficients[k], &|v| emit::tail_name(&d.tail[v]));
+        let text = poly_text(&d.coefficients[k], &|v| tail_name(&d.tail[v]));
         match self.format {
             Format::Text => text,
-            _ => emit::latexify(&text),
+            _ => latexify(&text),
         }
     }
 

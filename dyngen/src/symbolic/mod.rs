@@ -5,8 +5,8 @@
 //! Steps, one module each: [`setup`] (variables, exact angles) → [`kinematics`]
 //! (moving frames) → [`lagrange`] (T, U, M, g, Christoffel C) with [`ring`]'s
 //! trigonometric reduction after every product → [`regroup`] (dynamic coefficients)
-//! → [`emit`] (straight-line Rust; [`readable`] writes the formulas for people). All Symbolica work runs inside
-//! [`session::with_symbolica`].
+//! → [`emit`] (straight-line Rust; [`readable`] and [`text`] write the formulas for
+//! people). All Symbolica work runs inside [`session::with_symbolica`].
 
 pub mod emit;
 pub mod kinematics;
@@ -18,6 +18,7 @@ pub mod regroup;
 pub mod ring;
 pub mod session;
 pub mod setup;
+pub mod text;
 pub use crate::syntax::spec;
 
 use crate::model::JointKind;

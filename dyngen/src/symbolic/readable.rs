@@ -500,8 +500,8 @@ impl Printer<'_> {
         match (self.style, e) {
             (Style::Text, 1) => name,
             (Style::Text, _) => format!("{name}^{e}"),
-            (Style::Latex, 1) => super::emit::latexify(&name),
-            (Style::Latex, _) => format!("{}^{{{e}}}", super::emit::latexify(&name)),
+            (Style::Latex, 1) => super::text::latexify(&name),
+            (Style::Latex, _) => format!("{}^{{{e}}}", super::text::latexify(&name)),
         }
     }
 

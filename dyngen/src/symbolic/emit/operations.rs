@@ -1,0 +1,131 @@
+//! Operation counts per generated function, for the `OPERATIONS` and
+//! `OPERATION_COUNTS` constants: the expanded entries evaluated term by term against
+//! the emitted programs (τ: the joint M, c, g program plus the M q̈ assembly, unless
+//! the Newton–Euler form gives τ directly).
+
+use super::super::optimize::{Op, Program, Slot};
+use super::super::{Derivation, PolyData};
+use super::functions::expanded_regressor_entries;
+use crate::model::JointKind;
+use std::collections::BTreeSet;
+
+/// One row: the function's name, then `[multiplications, additions, divisions,
+/// sin_cos calls]` expanded and emitted.
+pub(super) type Row = (&'static str, [usize; 4], [usize; 4]);
+
+/// The rows of `mass_matrix`, `coriolis_matrix`, `coriolis_vector`, `gravity`,
+/// `inverse_dynamics`, `nonlinear_effects` and, in the Newton–Euler form, `regressor`.
+pub(super) fn table(d: &Derivation) -> Vec<Row> {
+    let n = d.n();
+    let pr = &d.programs;
+    let tau_extra = if pr.inverse_dynamics_direct {
+        (0, 0)
+    } else {
+        (n * n, n * n + n)
+    };
+    let friction_counts = {
+        let (m, a) = naive_counts(&d.friction);
+        let entries = d.friction.iter().filter(|f| !f.terms.is_empty()).count();
+        (m, a + entries)
+    };
+    // (function, expanded (mul, add), emitted program, extra (mul, add) outside it)
+    let mut rows: Vec<(&'static str, (usize, usize), &Program, (usize, usize))> = vec![
+        ("mass_matrix", naive_counts(&d.mass), &pr.mass, (0, 0)),
+        (
+            "coriolis_matrix",
+            naive_counts(&d.coriolis),
+            &pr.coriolis,
+            (0, 0),
+        ),
+        (
+            "coriolis_vector",
+            naive_counts(&d.coriolis_vector),
+            &pr.coriolis_vector,
+            (0, 0),
+        ),
+        ("gravity", naive_counts(&d.gravity), &pr.gravity, (0, 0)),
+        (
+            "inverse_dynamics",
+            naive_counts(&d.tau),
+            &pr.inverse_dynamics,
+            if pr.inverse_dynamics_direct {
+                friction_counts
+            } else {
+                tau_extra
+            },
+        ),
+    ];
+    let nle_expanded = {
+        let (cm, ca) = naive_counts(&d.coriolis_vector);
+        let (gm, ga) = naive_counts(&d.gravity);
+        (cm + gm, ca + ga + n)
+    };
+    rows.push((
+        "nonlinear_effects",
+        nle_expanded,
+        &pr.nonlinear_effects,
+        (0, 0),
+    ));
+    if let Some(reg) = &pr.regressor {
+        let y = expanded_regressor_entries(d);
+        rows.push(("regressor", naive_counts(&y), reg, friction_counts));
+    }
+    rows.iter()
+        .map(|(name, (bm, ba), prog, (em, ea))| {
+            let c = prog.counts();
+            let sc = sin_cos_joints(d, prog);
+            (
+                *name,
+                [*bm, *ba, 0, sc],
+                [c.mul + em, c.add + ea, c.div, sc],
+            )
+        })
+        .collect()
+}
+
+/// The number of revolute joints (one `sin_cos` each).
+pub(super) fn sin_cos_calls(d: &Derivation) -> usize {
+    (0..d.n())
+        .filter(|&i| d.kinds[i] == JointKind::Revolute)
+        .count()
+}
+
+/// The joints whose sine or cosine the program reads (the prologue evaluates exactly
+/// those).
+fn sin_cos_joints(d: &Derivation, prog: &Program) -> usize {
+    let n = d.n();
+    let mut joints = BTreeSet::new();
+    for ins in &prog.instrs {
+        let mut look = |s: &Slot| {
+            if let Slot::Var(v) = s {
+                if *v < 2 * n {
+                    joints.insert(v % n);
+                }
+            }
+        };
+        match &ins.op {
+            Op::Add(v) | Op::Mul(v) => v.iter().for_each(&mut look),
+            Op::Pow(a, _) | Op::Neg(a) | Op::Assign(a) => look(a),
+            Op::Sub(a, b) => {
+                look(a);
+                look(b);
+            }
+        }
+    }
+    joints.len()
+}
+
+/// Operation counts of evaluating `polys` term by term, with no sharing:
+/// (multiplications, additions).
+fn naive_counts(polys: &[PolyData]) -> (usize, usize) {
+    let (mut mul, mut add) = (0, 0);
+    for p in polys {
+        add += p.terms.len().saturating_sub(1);
+        for t in &p.terms {
+            let deg: usize = t.vars.iter().map(|(_, e)| *e as usize).sum();
+            let coeff = t.coeff.num.abs() != 1 || t.coeff.den != 1;
+            mul += deg.saturating_sub(1) + usize::from(coeff && deg > 0);
+        }
+    }
+    (mul, add)
+}
