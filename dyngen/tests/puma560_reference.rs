@@ -12,10 +12,7 @@ use dyngen::numeric::{coriolis_vector, gravity, inverse_dynamics, mass_matrix};
 use dyngen::{JointKind, Link, Model};
 use serde_json::Value;
 
-const REFERENCE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../tests/data/puma560.json"
-);
+const REFERENCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/puma560.json");
 
 /// Relative tolerance, relative to the largest entry of the reference quantity.
 const REL_TOL: f64 = 1e-9;

@@ -278,10 +278,7 @@ robot_tests!(
 
 #[test]
 fn puma560_matches_the_toolbox_reference() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/puma560.json"
-    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/puma560.json");
     let w = against_fixture::<robots::Puma560, 6, { robots::Puma560::K }>(
         path,
         &robots::puma560::rtb_params(),
