@@ -9,20 +9,20 @@ dynamics! {
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1, d: 0, a: 0,  alpha: 90deg },
-            revolute { theta: q2, d: 0, a: a2, alpha: 0 },
-            revolute { theta: q3, d: 0, a: a3, alpha: 0 },
+            revolute { theta: q2, d: 0, a: l2, alpha: 0 },
+            revolute { theta: q3, d: 0, a: l3, alpha: 0 },
         ],
     }
 }
 
-/// Illustrative numbers chosen here (not a product's datasheet): a₂ = 0.5 m,
-/// a₃ = 0.4 m; links 2 and 3 uniform rods of 6 kg and 4 kg (centre of mass at
+/// Illustrative numbers chosen here (not a product's datasheet): l₂ = 0.5 m,
+/// l₃ = 0.4 m; links 2 and 3 uniform rods of 6 kg and 4 kg (centre of mass at
 /// mid-length, i.e. x = −a/2 in frames 2 and 3, inertia m a²/12 across the rod and
 /// 0.01 kg m² along it); link 1 a 10 kg column with I_yy = 0.2 kg m²; g₀ = 9.81.
 pub fn sample_params() -> Anthropomorphic3RParams {
     Anthropomorphic3RParams {
-        a2: 0.5,
-        a3: 0.4,
+        l2: 0.5,
+        l3: 0.4,
         g0: 9.81,
         m1: 10.0,
         Ixx1: 0.15,

@@ -13,26 +13,26 @@ dynamics! {
             revolute { theta: q1, d: d1, a: 0,  alpha: 0 },
             revolute { theta: q2, d: 0,  a: 0,  alpha: -90deg },
             revolute { theta: q3, d: d3, a: 0,  alpha: 90deg },
-            revolute { theta: q4, d: 0,  a: a4, alpha: 90deg },
-            revolute { theta: q5, d: d5, a: a5, alpha: -90deg },
+            revolute { theta: q4, d: 0,  a: l4, alpha: 90deg },
+            revolute { theta: q5, d: d5, a: l5, alpha: -90deg },
             revolute { theta: q6, d: 0,  a: 0,  alpha: 90deg },
-            revolute { theta: q7, d: d7, a: a7, alpha: 90deg },
+            revolute { theta: q7, d: d7, a: l7, alpha: 90deg },
         ],
     }
 }
 
 /// The Robotics Toolbox for Python 1.5.0 numbers of `models.DH.Panda()`: d₁ = 0.333,
-/// d₃ = 0.316, a₄ = 0.0825, a₅ = −0.0825, d₅ = 0.384, a₇ = 0.088, d₇ = 0.107 m, and the
+/// d₃ = 0.316, l₄ = 0.0825, l₅ = −0.0825, d₅ = 0.384, l₇ = 0.088, d₇ = 0.107 m, and the
 /// toolbox's masses, centres of mass and full inertia tensors (identified values after
 /// Gaz, Cognetti, Oliva, Robuffo Giordano and De Luca, 2019, as the toolbox lists them).
 pub fn rtb_params() -> PandaParams {
     PandaParams {
         d1: 0.333,
         d3: 0.316,
-        a4: 0.0825,
-        a5: -0.0825,
+        l4: 0.0825,
+        l5: -0.0825,
         d5: 0.384,
-        a7: 0.088,
+        l7: 0.088,
         d7: 0.107,
         g0: 9.81,
         m1: 4.970684,

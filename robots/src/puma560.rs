@@ -1,5 +1,5 @@
 //! The PUMA 560 (Unimation), standard DH, as in Corke's Robotics Toolbox
-//! (`models.DH.Puma560()`), fully symbolic: lengths d₁, a₂, d₃, a₃, d₄ and every
+//! (`models.DH.Puma560()`), fully symbolic: lengths d₁, l₂, d₃, l₃, d₄ and every
 //! link's mass, centre of mass and inertia tensor are parameters.
 //! [`rtb_params`] gives the toolbox's numbers, which `tests/data/puma560.json`
 //! was computed with.
@@ -12,8 +12,8 @@ dynamics! {
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1, d: d1, a: 0,  alpha: 90deg },
-            revolute { theta: q2, d: 0,  a: a2, alpha: 0 },
-            revolute { theta: q3, d: d3, a: a3, alpha: -90deg },
+            revolute { theta: q2, d: 0,  a: l2, alpha: 0 },
+            revolute { theta: q3, d: d3, a: l3, alpha: -90deg },
             revolute { theta: q4, d: d4, a: 0,  alpha: 90deg },
             revolute { theta: q5, d: 0,  a: 0,  alpha: -90deg },
             revolute { theta: q6, d: 0,  a: 0,  alpha: 0 },
@@ -29,9 +29,9 @@ dynamics! {
 pub fn rtb_params() -> Puma560Params {
     Puma560Params {
         d1: 0.67183,
-        a2: 0.4318,
+        l2: 0.4318,
         d3: 0.15005,
-        a3: 0.0203,
+        l3: 0.0203,
         d4: 0.4318,
         g0: 9.81,
         Iyy1: 0.35,

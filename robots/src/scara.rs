@@ -9,8 +9,8 @@ dynamics! {
     pub robot Scara {
         gravity: [0, 0, -g0],
         joints: [
-            revolute  { theta: q1, d: d1, a: a1, alpha: 0 },
-            revolute  { theta: q2, d: 0,  a: a2, alpha: 180deg },
+            revolute  { theta: q1, d: d1, a: l1, alpha: 0 },
+            revolute  { theta: q2, d: 0,  a: l2, alpha: 180deg },
             prismatic { theta: 0,  d: q3, a: 0,  alpha: 0 },
             revolute  { theta: q4, d: d4, a: 0,  alpha: 0 },
         ],
@@ -18,14 +18,14 @@ dynamics! {
 }
 
 /// Illustrative numbers chosen here, of the size of a 600 mm-reach SCARA (not a
-/// product's datasheet): d₁ = 0.4, a₁ = 0.325, a₂ = 0.275, d₄ = 0.05 m; arm links of
+/// product's datasheet): d₁ = 0.4, l₁ = 0.325, l₂ = 0.275, d₄ = 0.05 m; arm links of
 /// 8 kg and 5 kg as uniform rods (centre at −a/2 along x_i), a 1.5 kg quill and a
 /// 0.5 kg tool flange; g₀ = 9.81.
 pub fn sample_params() -> ScaraParams {
     ScaraParams {
         d1: 0.4,
-        a1: 0.325,
-        a2: 0.275,
+        l1: 0.325,
+        l2: 0.275,
         d4: 0.05,
         g0: 9.81,
         m1: 8.0,

@@ -1,7 +1,7 @@
 //! The Stanford arm (Scheinman, 1969): RRPRRR, standard DH, spherical wrist.
 //!
 //! The DH table is the one of Corke's Robotics Toolbox (`Stanford()`), with the
-//! prismatic joint 3 at θ₃ = −90°. The model is fully symbolic: lengths d₁, d₂, a₃,
+//! prismatic joint 3 at θ₃ = −90°. The model is fully symbolic: lengths d₁, d₂, l₃,
 //! d₆ and every link's mass, centre of mass and inertia tensor are parameters
 //! (masses `m1`…`m6`, centres `cx1`…`cz6`, inertias `Ixx1`…`Iyz6`, gravity `g0`
 //! along −z₀), so one build serves every parameter set.
@@ -17,7 +17,7 @@ dynamics! {
         joints: [
             revolute  { theta: q1,        d: d1, a: 0,  alpha: -90deg },
             revolute  { theta: q2,        d: d2, a: 0,  alpha: 90deg },
-            prismatic { theta: -90deg,    d: q3, a: a3, alpha: 0 },
+            prismatic { theta: -90deg,    d: q3, a: l3, alpha: 0 },
             revolute  { theta: q4,        d: 0,  a: 0,  alpha: -90deg },
             revolute  { theta: q5,        d: 0,  a: 0,  alpha: 90deg },
             revolute  { theta: q6,        d: d6, a: 0,  alpha: 0 },
@@ -27,7 +27,7 @@ dynamics! {
 
 /// The numeric parameters of the Stanford arm in Peter Corke's Robotics Toolbox for
 /// Python (`roboticstoolbox.models.DH.Stanford()`, version 1.5.0): lengths
-/// d₁ = 0.412, d₂ = 0.154, a₃ = 0.0203 m, and d₆ = 0 (the toolbox puts no tool
+/// d₁ = 0.412, d₂ = 0.154, l₃ = 0.0203 m, and d₆ = 0 (the toolbox puts no tool
 /// length on the flange); masses, centres of mass and diagonal inertias as listed
 /// there; g₀ = 9.81 m/s². The toolbox's motor inertias (Jm) are not part of the
 /// rigid-body model. As published, link 5's inertia (0.003, 0.0004, 0) violates the
@@ -37,7 +37,7 @@ pub fn rtb_params() -> StanfordParams {
     StanfordParams {
         d1: 0.412,
         d2: 0.154,
-        a3: 0.0203,
+        l3: 0.0203,
         d6: 0.0,
         g0: 9.81,
         m1: 9.29,

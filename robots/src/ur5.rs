@@ -10,8 +10,8 @@ dynamics! {
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1, d: d1, a: 0,  alpha: 90deg },
-            revolute { theta: q2, d: 0,  a: a2, alpha: 0 },
-            revolute { theta: q3, d: 0,  a: a3, alpha: 0 },
+            revolute { theta: q2, d: 0,  a: l2, alpha: 0 },
+            revolute { theta: q3, d: 0,  a: l3, alpha: 0 },
             revolute { theta: q4, d: d4, a: 0,  alpha: 90deg },
             revolute { theta: q5, d: d5, a: 0,  alpha: -90deg },
             revolute { theta: q6, d: d6, a: 0,  alpha: 0 },
@@ -30,7 +30,7 @@ fn cylinder(m: f64, r: f64, l: f64, axis: usize) -> [f64; 3] {
 }
 
 /// The Robotics Toolbox for Python 1.5.0 numbers of `models.DH.UR5()` (d₁ = 0.089459,
-/// a₂ = −0.425, a₃ = −0.39225, d₄ = 0.10915, d₅ = 0.09465, d₆ = 0.0823 m; masses 3.7,
+/// l₂ = −0.425, l₃ = −0.39225, d₄ = 0.10915, d₅ = 0.09465, d₆ = 0.0823 m; masses 3.7,
 /// 8.393, 2.33, 1.219, 1.219, 0.1897 kg and their centres of mass). The toolbox gives no
 /// inertia tensors, so each link here gets that of a solid cylinder of radius 0.06 m
 /// (an approximation chosen here): length 0.15 m along z₁, 0.425 m and 0.392 m along
@@ -44,8 +44,8 @@ pub fn rtb_params() -> Ur5Params {
     let i6 = cylinder(0.1897, 0.06, 0.04, 2);
     Ur5Params {
         d1: 0.089459,
-        a2: -0.425,
-        a3: -0.39225,
+        l2: -0.425,
+        l3: -0.39225,
         d4: 0.10915,
         d5: 0.09465,
         d6: 0.0823,

@@ -72,7 +72,7 @@ struct Row
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-// roboticstoolbox.models.DH.Stanford() (1.5.0): d1 = 0.412, d2 = 0.154, a3 = 0.0203,
+// roboticstoolbox.models.DH.Stanford() (1.5.0): d1 = 0.412, d2 = 0.154, l3 = 0.0203,
 // d6 = 0; joint 3 prismatic at theta = -90 deg; g0 = 9.81 along -z0.
 const std::vector<Row> kStanford = {
   {false, 0.0, 0.412, 0.0, -90 * kDeg, 9.29, {0.0, 0.0175, -0.1105}, {0.276, 0.255, 0.071}},

@@ -23,7 +23,7 @@ fn matches_the_robotics_toolbox() {
     }
     assert_eq!(links[0]["d"].as_f64(), Some(p.d1));
     assert_eq!(links[1]["d"].as_f64(), Some(p.d2));
-    assert_eq!(links[2]["a"].as_f64(), Some(p.a3));
+    assert_eq!(links[2]["a"].as_f64(), Some(p.l3));
     assert_eq!(links[5]["d"].as_f64(), Some(p.d6));
 
     // Every state: τ, g, C q̇ and M, through the shared fixture check.
