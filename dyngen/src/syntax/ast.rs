@@ -27,6 +27,24 @@ use super::spec::Expr;
 use crate::model::JointKind;
 use proc_macro2::Span;
 
+// The names of the grammar above, for messages and suggestions.
+/// The robot's items.
+pub const ITEMS: &[&str] = &[
+    "gravity",
+    "convention",
+    "base",
+    "tool",
+    "joints",
+    "links",
+    "budget",
+];
+/// Fields of a joint row.
+pub const JOINT_FIELDS: &[&str] = &["theta", "d", "a", "alpha", "viscous", "coulomb", "rotor"];
+/// Fields of a link entry.
+pub const LINK_FIELDS: &[&str] = &["mass", "com", "inertia", "unchecked"];
+/// Fields of `budget`.
+pub const BUDGET_FIELDS: &[&str] = &["terms", "coefficients", "seconds"];
+
 /// A value slot as written, with the spans of the names it uses.
 #[derive(Clone, Debug)]
 pub struct Value {

@@ -1,5 +1,6 @@
 //! The `dynamics!` input language without Symbolica: parse ([`ast`], [`parse`]) →
 //! validate ([`valid`]) → a plain [`spec::RobotSpec`] and the derivation's [`Limits`].
+//! Both steps word their errors with [`diagnostics`]; neither imports the other.
 //!
 //! `dyngen-macros` runs exactly these steps on the macro's tokens before it derives;
 //! [`parse_str`] runs them on text, for a command-line tool and for fuzzing. Nothing
@@ -12,6 +13,7 @@
 //! proc-macro2 for Symbolica's host dependencies and rebuild Symbolica.
 
 pub mod ast;
+pub mod diagnostics;
 pub mod parse;
 pub mod spec;
 pub mod valid;

@@ -1,6 +1,7 @@
 //! Tokens → [`ast::Robot`]. Syntax errors only; meaning is checked in `valid`.
 
 use super::ast::*;
+use super::diagnostics::{one_of, range_error, suggest};
 use super::spec::{Expr, Ratio};
 use crate::model::JointKind;
 use proc_macro2::Span;
@@ -8,22 +9,6 @@ use syn::ext::IdentExt;
 use syn::parse::{Parse, ParseStream};
 use syn::{braced, bracketed, parenthesized, Ident, Token};
 
-/// The robot's items.
-const ITEMS: &[&str] = &[
-    "gravity",
-    "convention",
-    "base",
-    "tool",
-    "joints",
-    "links",
-    "budget",
-];
-/// Fields of a joint row.
-pub const JOINT_FIELDS: &[&str] = &["theta", "d", "a", "alpha", "viscous", "coulomb", "rotor"];
-/// Fields of a link entry.
-pub const LINK_FIELDS: &[&str] = &["mass", "com", "inertia", "unchecked"];
-/// Fields of `budget`.
-pub const BUDGET_FIELDS: &[&str] = &["terms", "coefficients", "seconds"];
 /// Most levels of parentheses and unary signs in one value.
 pub const MAX_DEPTH: usize = 32;
 /// Most operators in one value.
@@ -55,43 +40,6 @@ pub fn parse_tokens(tokens: proc_macro2::TokenStream) -> syn::Result<Robot> {
         }
     }
     syn::parse2(tokens)
-}
-
-/// "; did you mean `x`?" when `word` is a near miss of one of `known`.
-pub fn suggest(word: &str, known: &[&str]) -> String {
-    fn distance(a: &str, b: &str) -> usize {
-        let b: Vec<char> = b.chars().collect();
-        let mut row: Vec<usize> = (0..=b.len()).collect();
-        for (i, ca) in a.chars().enumerate() {
-            let mut prev = row[0];
-            row[0] = i + 1;
-            for (j, cb) in b.iter().enumerate() {
-                let cur = row[j + 1];
-                row[j + 1] = (prev + usize::from(ca != *cb))
-                    .min(row[j] + 1)
-                    .min(row[j + 1] + 1);
-                prev = cur;
-            }
-        }
-        row[b.len()]
-    }
-    let lower = word.to_lowercase();
-    known
-        .iter()
-        .map(|k| (distance(&lower, k), *k))
-        .filter(|(d, k)| *d <= 2 && *d < k.len())
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, k)| format!("; did you mean `{k}`?"))
-        .unwrap_or_default()
-}
-
-/// `a`, `b` or `c` (with backticks).
-fn one_of(names: &[&str]) -> String {
-    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-    match quoted.split_last() {
-        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
-        _ => quoted.join(""),
-    }
 }
 
 /// A field name followed by `:`.
@@ -553,7 +501,7 @@ fn product(input: ParseStream, c: &mut Collect) -> syn::Result<Expr> {
             let rhs = unary(input, c)?;
             if let Some((r, p)) = rhs.as_rational_plus_pi() {
                 if r.is_zero() && p.is_zero() {
-                    return Err(super::valid::range_error(
+                    return Err(range_error(
                         divisor_start,
                         c.last,
                         "division by zero: this divisor is 0",

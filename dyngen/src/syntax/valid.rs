@@ -6,10 +6,10 @@
 //! inequality unless the link says `unchecked: inertia`).
 
 use super::ast::*;
-use super::parse::{suggest, BUDGET_FIELDS, JOINT_FIELDS, LINK_FIELDS};
+use super::diagnostics::{range_error, suggest};
 use super::spec::{Elementary, Expr, JointSpec, Ratio, RobotSpec};
 use crate::model::{Convention, JointKind};
-use proc_macro2::{Span, TokenStream, TokenTree};
+use proc_macro2::Span;
 
 /// Most joints the derivation accepts.
 pub const MAX_JOINTS: usize = 12;
@@ -33,17 +33,6 @@ pub struct Validated {
     pub spec: RobotSpec,
     /// The derivation's limits.
     pub limits: Limits,
-}
-
-/// An error covering the tokens from `start` to `end`.
-pub fn range_error(start: Span, end: Span, msg: impl std::fmt::Display) -> syn::Error {
-    let ts: TokenStream = [
-        TokenTree::Ident(proc_macro2::Ident::new("x", start)),
-        TokenTree::Ident(proc_macro2::Ident::new("x", end)),
-    ]
-    .into_iter()
-    .collect();
-    syn::Error::new_spanned(ts, msg)
 }
 
 /// Collects errors so the user sees all of them at once.
