@@ -1,4 +1,6 @@
 //! Tokens → [`ast::Robot`]. Syntax errors only; meaning is checked in `valid`.
+//!
+//! [`ast::Robot`]: super::ast::Robot
 
 use super::ast::*;
 use super::diagnostics::{one_of, range_error, suggest};
@@ -71,25 +73,35 @@ fn list_comma(input: ParseStream, what: &str) -> syn::Result<bool> {
     )))
 }
 
+/// Entries of a comma-separated list up to the end of `content` (a trailing comma
+/// allowed); `what` names the list in errors.
+fn comma_separated<T>(
+    content: ParseStream,
+    what: &str,
+    mut entry: impl FnMut(ParseStream) -> syn::Result<T>,
+) -> syn::Result<Vec<T>> {
+    let mut entries = Vec::new();
+    while !content.is_empty() {
+        entries.push(entry(content)?);
+        if !list_comma(content, what)? {
+            break;
+        }
+    }
+    Ok(entries)
+}
+
+/// `name: value` in a joint or `budget` (`what`, whose fields are `known`).
+fn value_field(input: ParseStream, what: &str, known: &[&str]) -> syn::Result<Field<Value>> {
+    let name = field_name(input, what, known)?;
+    let value = parse_value(input)?;
+    Ok(Field { name, value })
+}
+
 impl Parse for Robot {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let attrs = input.call(syn::Attribute::parse_outer)?;
         let vis: syn::Visibility = input.parse()?;
-        let kw: Ident = Ident::parse_any(input).map_err(|e| {
-            syn::Error::new(
-                e.span(),
-                "expected `robot Name { ... }` (optionally `pub robot`)",
-            )
-        })?;
-        if kw != "robot" {
-            return Err(syn::Error::new(
-                kw.span(),
-                "expected the keyword `robot`: `robot Name { ... }`",
-            ));
-        }
-        let name: Ident = input
-            .parse()
-            .map_err(|e| syn::Error::new(e.span(), "expected the robot's name after `robot`"))?;
+        let name = robot_name(input)?;
         if !input.peek(syn::token::Brace) {
             return Err(input.error(format!("expected `{{` after `robot {name}`")));
         }
@@ -108,127 +120,13 @@ impl Parse for Robot {
             budget: None,
         };
         while !body.is_empty() {
-            let key = Ident::parse_any(&body).map_err(|e| {
-                syn::Error::new(e.span(), format!("expected an item: {}", one_of(ITEMS)))
-            })?;
-            let key_s = key.to_string();
-            if !ITEMS.contains(&key_s.as_str()) {
-                return Err(syn::Error::new(
-                    key.span(),
-                    format!(
-                        "unknown item `{key_s}`: expected {}{}",
-                        one_of(ITEMS),
-                        suggest(&key_s, ITEMS)
-                    ),
-                ));
-            }
-            if !body.peek(Token![:]) {
-                return Err(body.error(format!("expected `:` after `{key_s}`")));
-            }
-            body.parse::<Token![:]>()?;
-            let twice = || syn::Error::new(key.span(), format!("`{key_s}` given twice"));
-            match key_s.as_str() {
-                "gravity" => {
-                    if robot.gravity.is_some() {
-                        return Err(twice());
-                    }
-                    robot.gravity = Some(parse_list(&body, "`gravity: [x, y, z]`")?);
-                }
-                "joints" => {
-                    if robot.joints.is_some() {
-                        return Err(twice());
-                    }
-                    let content = bracketed_after(&body, "joints", "[revolute { ... }, ...]")?;
-                    let (content, span) = content;
-                    let mut rows = Vec::new();
-                    while !content.is_empty() {
-                        rows.push(content.parse::<JointRow>()?);
-                        if !list_comma(&content, "the joint list")? {
-                            break;
-                        }
-                    }
-                    robot.joints = Some((rows, span));
-                }
-                "convention" => {
-                    if robot.convention.is_some() {
-                        return Err(twice());
-                    }
-                    let v: Ident = body.parse().map_err(|e| {
-                        syn::Error::new(e.span(), "expected `standard` or `modified`")
-                    })?;
-                    if v != "standard" && v != "modified" {
-                        return Err(syn::Error::new(
-                            v.span(),
-                            format!("unknown convention `{v}`: expected `standard` (distal DH) or `modified` (Craig's proximal DH){}", suggest(&v.to_string(), &["standard", "modified"])),
-                        ));
-                    }
-                    robot.convention = Some(v);
-                }
-                "base" | "tool" => {
-                    let slot = if key_s == "base" {
-                        &mut robot.base
-                    } else {
-                        &mut robot.tool
-                    };
-                    if slot.is_some() {
-                        return Err(twice());
-                    }
-                    let (content, span) = bracketed_after(&body, &key_s, "[rotx(..), trans(..)]")?;
-                    let mut ts = Vec::new();
-                    while !content.is_empty() {
-                        ts.push(content.parse::<TransformAst>()?);
-                        if !list_comma(&content, "the transform list")? {
-                            break;
-                        }
-                    }
-                    *slot = Some((ts, span));
-                }
-                "links" => {
-                    if robot.links.is_some() {
-                        return Err(twice());
-                    }
-                    let (content, span) = bracketed_after(
-                        &body,
-                        "links",
-                        "[{ mass: .., com: .., inertia: .. }, _, ...]",
-                    )?;
-                    let mut rows = Vec::new();
-                    while !content.is_empty() {
-                        rows.push(content.parse::<LinkRow>()?);
-                        if !list_comma(&content, "the link list")? {
-                            break;
-                        }
-                    }
-                    robot.links = Some((rows, span));
-                }
-                _ => {
-                    if robot.budget.is_some() {
-                        return Err(twice());
-                    }
-                    if !body.peek(syn::token::Brace) {
-                        return Err(body.error(
-                            "expected `{ terms: N, coefficients: N, seconds: S }` after `budget:`",
-                        ));
-                    }
-                    let content;
-                    braced!(content in body);
-                    let mut fields = Vec::new();
-                    while !content.is_empty() {
-                        let name = field_name(&content, "`budget`", BUDGET_FIELDS)?;
-                        let value = parse_value(&content)?;
-                        fields.push(Field { name, value });
-                        if !list_comma(&content, "`budget`")? {
-                            break;
-                        }
-                    }
-                    robot.budget = Some(BudgetAst { fields });
-                }
-            }
+            let key = item_key(&body)?;
+            item(&body, &key, &mut robot)?;
             if body.is_empty() {
                 break;
             }
             if !body.peek(Token![,]) {
-                return Err(body.error(format!("expected `,` after the `{key_s}` item")));
+                return Err(body.error(format!("expected `,` after the `{key}` item")));
             }
             body.parse::<Token![,]>()?;
         }
@@ -237,6 +135,129 @@ impl Parse for Robot {
         }
         Ok(robot)
     }
+}
+
+/// `robot Name`: the name.
+fn robot_name(input: ParseStream) -> syn::Result<Ident> {
+    let keyword: Ident = Ident::parse_any(input).map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected `robot Name { ... }` (optionally `pub robot`)",
+        )
+    })?;
+    if keyword != "robot" {
+        return Err(syn::Error::new(
+            keyword.span(),
+            "expected the keyword `robot`: `robot Name { ... }`",
+        ));
+    }
+    input
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), "expected the robot's name after `robot`"))
+}
+
+/// An item's name (one of [`ITEMS`]) and its `:`.
+fn item_key(body: ParseStream) -> syn::Result<Ident> {
+    let key = Ident::parse_any(body)
+        .map_err(|e| syn::Error::new(e.span(), format!("expected an item: {}", one_of(ITEMS))))?;
+    let key_name = key.to_string();
+    if !ITEMS.contains(&key_name.as_str()) {
+        return Err(syn::Error::new(
+            key.span(),
+            format!(
+                "unknown item `{key_name}`: expected {}{}",
+                one_of(ITEMS),
+                suggest(&key_name, ITEMS)
+            ),
+        ));
+    }
+    if !body.peek(Token![:]) {
+        return Err(body.error(format!("expected `:` after `{key_name}`")));
+    }
+    body.parse::<Token![:]>()?;
+    Ok(key)
+}
+
+/// The value of the item `key` (after its `:`), into its place in `robot`.
+fn item(body: ParseStream, key: &Ident, robot: &mut Robot) -> syn::Result<()> {
+    match key.to_string().as_str() {
+        "gravity" => once(&mut robot.gravity, key, || {
+            parse_list(body, "`gravity: [x, y, z]`")
+        }),
+        "joints" => once(&mut robot.joints, key, || parse_joints(body)),
+        "convention" => once(&mut robot.convention, key, || parse_convention(body)),
+        "base" => once(&mut robot.base, key, || parse_transforms(body, "base")),
+        "tool" => once(&mut robot.tool, key, || parse_transforms(body, "tool")),
+        "links" => once(&mut robot.links, key, || parse_links(body)),
+        _ => once(&mut robot.budget, key, || parse_budget(body)),
+    }
+}
+
+/// Fills `slot` with `parse()`, unless the item `key` has been given before.
+fn once<T>(
+    slot: &mut Option<T>,
+    key: &Ident,
+    parse: impl FnOnce() -> syn::Result<T>,
+) -> syn::Result<()> {
+    if slot.is_some() {
+        return Err(syn::Error::new(key.span(), format!("`{key}` given twice")));
+    }
+    *slot = Some(parse()?);
+    Ok(())
+}
+
+/// `joints: [revolute { ... }, ...]`.
+fn parse_joints(body: ParseStream) -> syn::Result<(Vec<JointRow>, Span)> {
+    let (content, span) = bracketed_after(body, "joints", "[revolute { ... }, ...]")?;
+    let rows = comma_separated(&content, "the joint list", JointRow::parse)?;
+    Ok((rows, span))
+}
+
+/// `convention: standard` or `convention: modified`.
+fn parse_convention(body: ParseStream) -> syn::Result<Ident> {
+    let v: Ident = body
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), "expected `standard` or `modified`"))?;
+    if v != "standard" && v != "modified" {
+        return Err(syn::Error::new(
+            v.span(),
+            format!("unknown convention `{v}`: expected `standard` (distal DH) or `modified` (Craig's proximal DH){}", suggest(&v.to_string(), &["standard", "modified"])),
+        ));
+    }
+    Ok(v)
+}
+
+/// `base: [..]` or `tool: [..]` (`key`).
+fn parse_transforms(body: ParseStream, key: &str) -> syn::Result<(Vec<TransformAst>, Span)> {
+    let (content, span) = bracketed_after(body, key, "[rotx(..), trans(..)]")?;
+    let transforms = comma_separated(&content, "the transform list", TransformAst::parse)?;
+    Ok((transforms, span))
+}
+
+/// `links: [{ ... }, _, ...]`.
+fn parse_links(body: ParseStream) -> syn::Result<(Vec<LinkRow>, Span)> {
+    let (content, span) = bracketed_after(
+        body,
+        "links",
+        "[{ mass: .., com: .., inertia: .. }, _, ...]",
+    )?;
+    let rows = comma_separated(&content, "the link list", LinkRow::parse)?;
+    Ok((rows, span))
+}
+
+/// `budget: { terms: N, coefficients: N, seconds: S }`.
+fn parse_budget(body: ParseStream) -> syn::Result<BudgetAst> {
+    if !body.peek(syn::token::Brace) {
+        return Err(
+            body.error("expected `{ terms: N, coefficients: N, seconds: S }` after `budget:`")
+        );
+    }
+    let content;
+    braced!(content in body);
+    let fields = comma_separated(&content, "`budget`", |c| {
+        value_field(c, "`budget`", BUDGET_FIELDS)
+    })?;
+    Ok(BudgetAst { fields })
 }
 
 /// `[ ... ]` after `key:`, with the brackets' span.
@@ -249,8 +270,8 @@ fn bracketed_after<'a>(
         return Err(input.error(format!("expected `{key}: {example}`")));
     }
     let content;
-    let br = bracketed!(content in input);
-    Ok((content, br.span.join()))
+    let brackets = bracketed!(content in input);
+    Ok((content, brackets.span.join()))
 }
 
 impl Parse for TransformAst {
@@ -276,18 +297,12 @@ impl Parse for TransformAst {
             return Err(input.error(format!("expected `(` after `{k}`")));
         }
         let args;
-        let p = parenthesized!(args in input);
-        let mut vals = Vec::new();
-        while !args.is_empty() {
-            vals.push(parse_value(&args)?);
-            if !list_comma(&args, &format!("`{k}(..)`"))? {
-                break;
-            }
-        }
+        let parens = parenthesized!(args in input);
+        let args = comma_separated(&args, &format!("`{k}(..)`"), parse_value)?;
         Ok(TransformAst {
             kind,
-            args: vals,
-            span: p.span.join(),
+            args,
+            span: parens.span.join(),
         })
     }
 }
@@ -321,20 +336,14 @@ impl Parse for JointRow {
             )));
         }
         let content;
-        let br = braced!(content in input);
-        let mut fields = Vec::new();
-        while !content.is_empty() {
-            let name = field_name(&content, "a joint", JOINT_FIELDS)?;
-            let value = parse_value(&content)?;
-            fields.push(Field { name, value });
-            if !list_comma(&content, "the joint's fields")? {
-                break;
-            }
-        }
+        let braces = braced!(content in input);
+        let fields = comma_separated(&content, "the joint's fields", |c| {
+            value_field(c, "a joint", JOINT_FIELDS)
+        })?;
         Ok(JointRow {
             kind,
             fields,
-            span: br.span.join(),
+            span: braces.span.join(),
         })
     }
 }
@@ -352,47 +361,43 @@ impl Parse for LinkRow {
         }
         let content;
         braced!(content in input);
-        let mut fields = Vec::new();
-        while !content.is_empty() {
-            let name = field_name(&content, "a link", LINK_FIELDS)?;
-            let value = if name == "unchecked" {
-                let w = Ident::parse_any(&content).map_err(|e| {
-                    syn::Error::new(
-                        e.span(),
-                        "expected `unchecked: inertia` (skips the physical checks of this link's inertia tensor)",
-                    )
-                })?;
-                LinkValue::Word(w)
-            } else if content.peek(syn::token::Bracket) {
-                let (v, span) = parse_list(&content, "a list")?;
-                LinkValue::List(v, span)
-            } else if content.peek(Ident) && content.peek2(syn::token::Paren) && {
-                let fork = content.fork();
-                let id: Ident = fork.parse()?;
-                id == "diag"
-            } {
-                let id: Ident = content.parse()?;
-                let args;
-                let p = parenthesized!(args in content);
-                let mut vals = Vec::new();
-                while !args.is_empty() {
-                    vals.push(parse_value(&args)?);
-                    if !list_comma(&args, "`diag(..)`")? {
-                        break;
-                    }
-                }
-                let _ = id;
-                LinkValue::Diag(vals, p.span.join())
-            } else {
-                LinkValue::Scalar(parse_value(&content)?)
-            };
-            fields.push(Field { name, value });
-            if !list_comma(&content, "the link's fields")? {
-                break;
-            }
-        }
+        let fields = comma_separated(&content, "the link's fields", |c| {
+            let name = field_name(c, "a link", LINK_FIELDS)?;
+            let value = link_value(c, &name)?;
+            Ok(Field { name, value })
+        })?;
         Ok(LinkRow { fields })
     }
+}
+
+/// The value of the link field `name`: a word after `unchecked`, else a list, a
+/// `diag(..)` or one value.
+fn link_value(content: ParseStream, name: &Ident) -> syn::Result<LinkValue> {
+    if name == "unchecked" {
+        let w = Ident::parse_any(content).map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected `unchecked: inertia` (skips the physical checks of this link's inertia tensor)",
+            )
+        })?;
+        return Ok(LinkValue::Word(w));
+    }
+    if content.peek(syn::token::Bracket) {
+        let (v, span) = parse_list(content, "a list")?;
+        return Ok(LinkValue::List(v, span));
+    }
+    if content.peek(Ident) && content.peek2(syn::token::Paren) && {
+        let fork = content.fork();
+        let id: Ident = fork.parse()?;
+        id == "diag"
+    } {
+        content.parse::<Ident>()?; // `diag`
+        let args;
+        let parens = parenthesized!(args in content);
+        let vals = comma_separated(&args, "`diag(..)`", parse_value)?;
+        return Ok(LinkValue::Diag(vals, parens.span.join()));
+    }
+    Ok(LinkValue::Scalar(parse_value(content)?))
 }
 
 /// `[v, v, ...]`.
@@ -401,23 +406,21 @@ fn parse_list(input: ParseStream, what: &str) -> syn::Result<(Vec<Value>, Span)>
         return Err(input.error(format!("expected {what} `[.., .., ..]`")));
     }
     let content;
-    let br = bracketed!(content in input);
-    let mut vals = Vec::new();
-    while !content.is_empty() {
-        vals.push(parse_value(&content)?);
-        if !list_comma(&content, "the list")? {
-            break;
-        }
-    }
-    Ok((vals, br.span.join()))
+    let brackets = bracketed!(content in input);
+    let vals = comma_separated(&content, "the list", parse_value)?;
+    Ok((vals, brackets.span.join()))
 }
 
+/// What parsing one value gathers besides its expression (passed down as `c`): the
+/// names it uses, where it ends, and the counts that bound its size.
 struct Collect {
     params: Vec<(String, Span)>,
     joint_vars: Vec<(String, Span)>,
     /// The last token consumed.
     last: Span,
+    /// Open parentheses and unary signs, at most [`MAX_DEPTH`].
     depth: usize,
+    /// Operators so far, at most [`MAX_OPERATORS`].
     operators: usize,
 }
 
