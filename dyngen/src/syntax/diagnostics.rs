@@ -6,13 +6,13 @@ use proc_macro2::{Span, TokenStream, TokenTree};
 /// An error covering the tokens from `start` to `end`.
 pub fn range_error(start: Span, end: Span, msg: impl std::fmt::Display) -> syn::Error {
     // syn spans an error over tokens only: two placeholder tokens carry the two ends.
-    let ts: TokenStream = [
+    let ends: TokenStream = [
         TokenTree::Ident(proc_macro2::Ident::new("x", start)),
         TokenTree::Ident(proc_macro2::Ident::new("x", end)),
     ]
     .into_iter()
     .collect();
-    syn::Error::new_spanned(ts, msg)
+    syn::Error::new_spanned(ends, msg)
 }
 
 /// "; did you mean `x`?" when `word` is a near miss of one of `known`.

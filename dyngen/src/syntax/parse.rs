@@ -215,16 +215,16 @@ fn parse_joints(body: ParseStream) -> syn::Result<(Vec<JointRow>, Span)> {
 
 /// `convention: standard` or `convention: modified`.
 fn parse_convention(body: ParseStream) -> syn::Result<Ident> {
-    let v: Ident = body
+    let word: Ident = body
         .parse()
         .map_err(|e| syn::Error::new(e.span(), "expected `standard` or `modified`"))?;
-    if v != "standard" && v != "modified" {
+    if word != "standard" && word != "modified" {
         return Err(syn::Error::new(
-            v.span(),
-            format!("unknown convention `{v}`: expected `standard` (distal DH) or `modified` (Craig's proximal DH){}", suggest(&v.to_string(), &["standard", "modified"])),
+            word.span(),
+            format!("unknown convention `{word}`: expected `standard` (distal DH) or `modified` (Craig's proximal DH){}", suggest(&word.to_string(), &["standard", "modified"])),
         ));
     }
-    Ok(v)
+    Ok(word)
 }
 
 /// `base: [..]` or `tool: [..]` (`key`).
@@ -283,22 +283,22 @@ impl Parse for TransformAst {
                 "expected `rotx(angle)`, `roty(angle)`, `rotz(angle)` or `trans(x, y, z)`",
             )
         })?;
-        let k = kind.to_string();
-        if !KINDS.contains(&k.as_str()) {
+        let kind_name = kind.to_string();
+        if !KINDS.contains(&kind_name.as_str()) {
             return Err(syn::Error::new(
                 kind.span(),
                 format!(
-                    "unknown transform `{k}`: expected `rotx`, `roty`, `rotz` or `trans`{}",
-                    suggest(&k, KINDS)
+                    "unknown transform `{kind_name}`: expected `rotx`, `roty`, `rotz` or `trans`{}",
+                    suggest(&kind_name, KINDS)
                 ),
             ));
         }
         if !input.peek(syn::token::Paren) {
-            return Err(input.error(format!("expected `(` after `{k}`")));
+            return Err(input.error(format!("expected `(` after `{kind_name}`")));
         }
         let args;
         let parens = parenthesized!(args in input);
-        let args = comma_separated(&args, &format!("`{k}(..)`"), parse_value)?;
+        let args = comma_separated(&args, &format!("`{kind_name}(..)`"), parse_value)?;
         Ok(TransformAst {
             kind,
             args,

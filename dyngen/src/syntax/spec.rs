@@ -321,7 +321,9 @@ impl Expr {
 
 impl std::fmt::Display for Expr {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        fn prec(e: &Expr) -> u8 {
+        /// How tightly `e` binds: an operand binding less tightly than its place needs
+        /// is parenthesised.
+        fn precedence(e: &Expr) -> u8 {
             match e {
                 Expr::Add(..) | Expr::Sub(..) => 1,
                 Expr::Neg(_) => 2,
@@ -331,8 +333,9 @@ impl std::fmt::Display for Expr {
                 _ => 5,
             }
         }
+        /// Writes `e`, in parentheses if it binds less tightly than `min`.
         fn wrap(e: &Expr, min: u8, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-            if prec(e) < min {
+            if precedence(e) < min {
                 write!(f, "({e})")
             } else {
                 write!(f, "{e}")

@@ -81,13 +81,13 @@ fn transform(
     errs: &mut ErrorList,
     uses: &mut Uses,
 ) -> Option<Elementary> {
-    let k = t.kind.to_string();
-    let want = if k == "trans" { 3 } else { 1 };
+    let kind = t.kind.to_string();
+    let want = if kind == "trans" { 3 } else { 1 };
     if t.args.len() != want {
         errs.push(
             t.span,
             format!(
-                "`{k}` takes {want} value{}, got {}",
+                "`{kind}` takes {want} value{}, got {}",
                 if want == 1 { "" } else { "s" },
                 t.args.len()
             ),
@@ -96,18 +96,19 @@ fn transform(
     }
     for v in &t.args {
         check_constant(v, errs);
-        let q = if want == 3 {
+        let quantity = if want == 3 {
             Quantity::Length
         } else {
             Quantity::Angle
         };
-        uses.note(v, &v.expr, q, format!("`{k}` of `{which}`"), None);
+        let slot = format!("`{kind}` of `{which}`");
+        uses.note(v, &v.expr, quantity, slot, None);
     }
-    let e = |i: usize| t.args[i].expr.clone();
-    Some(match k.as_str() {
-        "rotx" => Elementary::RotX(e(0)),
-        "roty" => Elementary::RotY(e(0)),
-        "rotz" => Elementary::RotZ(e(0)),
-        _ => Elementary::Trans([e(0), e(1), e(2)]),
+    let arg = |i: usize| t.args[i].expr.clone();
+    Some(match kind.as_str() {
+        "rotx" => Elementary::RotX(arg(0)),
+        "roty" => Elementary::RotY(arg(0)),
+        "rotz" => Elementary::RotZ(arg(0)),
+        _ => Elementary::Trans([arg(0), arg(1), arg(2)]),
     })
 }

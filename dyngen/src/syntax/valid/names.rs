@@ -157,9 +157,9 @@ fn written_parameters(robot: &Robot) -> Vec<(String, Span)> {
             row.fields.iter().for_each(|f| visit(&f.value));
         }
     }
-    if let Some((ls, _)) = &robot.links {
-        for l in ls {
-            for f in &l.fields {
+    if let Some((links, _)) = &robot.links {
+        for link in links {
+            for f in &link.fields {
                 match &f.value {
                     LinkValue::Scalar(v) => visit(v),
                     LinkValue::List(vs, _) | LinkValue::Diag(vs, _) => {
@@ -281,7 +281,7 @@ fn quantity_clash(all: &[Use], k: usize) -> Option<String> {
     let u = &all[k];
     if let Some(first) = all[..k]
         .iter()
-        .find(|o| o.name == u.name && o.quantity != u.quantity)
+        .find(|other| other.name == u.name && other.quantity != u.quantity)
     {
         Some(format!(
             "`{}` is {} here ({}) but {} in {}: one name cannot be two different quantities; rename one",
@@ -292,9 +292,9 @@ fn quantity_clash(all: &[Use], k: usize) -> Option<String> {
             first.slot
         ))
     } else {
-        let later = all[k + 1..]
-            .iter()
-            .find(|o| o.at.is_none() && o.name == u.name && o.quantity != u.quantity)?;
+        let later = all[k + 1..].iter().find(|other| {
+            other.at.is_none() && other.name == u.name && other.quantity != u.quantity
+        })?;
         Some(format!(
             "`{}` is {} here ({}) but also {}: one name cannot be two different quantities; \
              rename it (or write `gravity` explicitly)",
