@@ -58,6 +58,8 @@ pub struct Value {
     pub params: Vec<(String, Span)>,
     /// Joint-variable spellings (`q`, `q3`) with where they occur.
     pub joint_vars: Vec<(String, Span)>,
+    /// Angle literals (`90deg`, `0.3rad`, `pi`) with where they occur.
+    pub angles: Vec<(String, Span)>,
 }
 
 /// A named field `name: value` of a joint or link row.

@@ -416,6 +416,7 @@ fn parse_list(input: ParseStream, what: &str) -> syn::Result<(Vec<Value>, Span)>
 struct Collect {
     params: Vec<(String, Span)>,
     joint_vars: Vec<(String, Span)>,
+    angles: Vec<(String, Span)>,
     /// The last token consumed.
     last: Span,
     /// Open parentheses and unary signs, at most [`MAX_DEPTH`].
@@ -425,6 +426,13 @@ struct Collect {
 }
 
 impl Collect {
+    /// Notes a number written as an angle (`90deg`, `0.3rad`).
+    fn angle_literal(&mut self, text: &str, suffix: &str, span: Span) {
+        if suffix == "deg" || suffix == "rad" {
+            self.angles.push((text.to_string(), span));
+        }
+    }
+
     fn operator(&mut self, span: Span) -> syn::Result<()> {
         self.operators += 1;
         if self.operators > MAX_OPERATORS {
@@ -456,6 +464,7 @@ pub fn parse_value(input: ParseStream) -> syn::Result<Value> {
     let mut c = Collect {
         params: Vec::new(),
         joint_vars: Vec::new(),
+        angles: Vec::new(),
         last: start,
         depth: 0,
         operators: 0,
@@ -470,6 +479,7 @@ pub fn parse_value(input: ParseStream) -> syn::Result<Value> {
         end: c.last,
         params: c.params,
         joint_vars: c.joint_vars,
+        angles: c.angles,
     })
 }
 
@@ -616,11 +626,13 @@ fn atom(input: ParseStream, c: &mut Collect) -> syn::Result<Expr> {
     if input.peek(syn::LitInt) {
         let lit: syn::LitInt = input.parse()?;
         c.last = lit.span();
+        c.angle_literal(&lit.to_string(), lit.suffix(), lit.span());
         return number(&lit.to_string(), lit.suffix(), lit.span());
     }
     if input.peek(syn::LitFloat) {
         let lit: syn::LitFloat = input.parse()?;
         c.last = lit.span();
+        c.angle_literal(&lit.to_string(), lit.suffix(), lit.span());
         return number(&lit.to_string(), lit.suffix(), lit.span());
     }
     if input.peek(Ident::peek_any) {
@@ -637,6 +649,7 @@ fn atom(input: ParseStream, c: &mut Collect) -> syn::Result<Expr> {
             ));
         }
         if name == "pi" || name == "PI" {
+            c.angles.push((name, id.span()));
             return Ok(Expr::Pi);
         }
         if is_joint_var(&name) {

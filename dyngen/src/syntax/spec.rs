@@ -155,6 +155,57 @@ impl Ratio {
     pub fn to_f64(self) -> f64 {
         self.num as f64 / self.den as f64
     }
+
+    /// The exact value of a finite `f64`, m·2^e as `num/den` with a power-of-two
+    /// denominator; `None` for NaN, ±∞, or when it does not fit `i128` (|x| ≥ 2^74
+    /// or a denominator over 2^126).
+    pub fn from_f64(x: f64) -> Option<Ratio> {
+        if !x.is_finite() {
+            return None;
+        }
+        if x == 0.0 {
+            return Some(Ratio::ZERO);
+        }
+        let bits = x.to_bits();
+        let biased = ((bits >> 52) & 0x7ff) as i32;
+        let fraction = bits & ((1u64 << 52) - 1);
+        let (mut m, mut e) = if biased == 0 {
+            (fraction, -1074)
+        } else {
+            (fraction | (1u64 << 52), biased - 1075)
+        };
+        let zeros = m.trailing_zeros() as i32;
+        m >>= zeros;
+        e += zeros;
+        let m = i128::from(m);
+        let (num, den) = if e >= 0 {
+            (
+                m.checked_mul(1i128.checked_shl(e as u32).filter(|_| e < 74)?)?,
+                1,
+            )
+        } else if -e <= 126 {
+            (m, 1i128 << -e)
+        } else {
+            return None;
+        };
+        Some(Ratio {
+            num: if x < 0.0 { -num } else { num },
+            den,
+        })
+    }
+
+    /// `x` as a ratio: exactly where [`Ratio::from_f64`] can, else (|x| below about
+    /// 2⁻⁷³) rounded to a multiple of 2⁻¹²⁶; `None` for NaN, ±∞ and |x| ≥ 2⁷⁴.
+    pub fn near_f64(x: f64) -> Option<Ratio> {
+        if let Some(r) = Ratio::from_f64(x) {
+            return Some(r);
+        }
+        if !x.is_finite() || x.abs() >= 2f64.powi(74) {
+            return None;
+        }
+        // Scaling by a power of two is exact; the product is below 2⁵³.
+        Ratio::new((x * 2f64.powi(126)).round() as i128, 1 << 126)
+    }
 }
 
 impl std::fmt::Display for Ratio {
@@ -476,6 +527,26 @@ impl RobotSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floats_convert_exactly() {
+        assert_eq!(Ratio::from_f64(0.5), Ratio::new(1, 2));
+        assert_eq!(Ratio::from_f64(-3.0), Some(Ratio::int(-3)));
+        assert_eq!(Ratio::from_f64(0.0), Some(Ratio::ZERO));
+        for x in [0.1, -0.29552020666133955, 1.0e-30, 6.02e21, 1.5e-300] {
+            match Ratio::from_f64(x) {
+                Some(r) => assert_eq!(r.to_f64(), x, "{x}"),
+                None => assert!(x.abs() < 1e-20 || x.abs() > 1e22, "{x}"),
+            }
+        }
+        assert_eq!(Ratio::from_f64(f64::NAN), None);
+        assert_eq!(Ratio::from_f64(1e300), None);
+        let tiny = Ratio::near_f64(-1.0e-30).expect("rounded");
+        assert!((tiny.to_f64() / -1.0e-30 - 1.0).abs() < 1e-7, "{tiny:?}");
+        assert_eq!(Ratio::near_f64(1e-300), Some(Ratio::ZERO));
+        assert_eq!(Ratio::near_f64(0.1), Ratio::from_f64(0.1));
+        assert_eq!(Ratio::near_f64(1e300), None);
+    }
 
     #[test]
     fn decimals_are_exact() {

@@ -2,7 +2,7 @@
 //! `convention`, and the `base` and `tool` transforms.
 
 use super::names::{Quantity, Uses};
-use super::values::check_constant;
+use super::values::{check_constant, no_angle};
 use super::ErrorList;
 use crate::model::Convention;
 use crate::syntax::ast::{TransformAst, Value};
@@ -97,6 +97,7 @@ fn transform(
     for v in &t.args {
         check_constant(v, errs);
         let quantity = if want == 3 {
+            no_angle(v, &format!("`trans` of `{which}`"), errs);
             Quantity::Length
         } else {
             Quantity::Angle

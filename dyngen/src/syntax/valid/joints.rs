@@ -3,7 +3,7 @@
 //! constants in the others — and its optional friction and rotor inertia.
 
 use super::names::{Quantity, Uses};
-use super::values::{check_constant, check_value};
+use super::values::{check_constant, check_value, no_angle};
 use super::ErrorList;
 use crate::model::JointKind;
 use crate::syntax::ast::{Field, JointRow, Value, JOINT_FIELDS};
@@ -150,6 +150,7 @@ fn dh_value(
     let quantity = if k == 0 || k == 3 {
         Quantity::Angle
     } else {
+        no_angle(v, &format!("`{}` of joint {n}", DH[k]), errs);
         Quantity::Length
     };
     let (own, kind_name) = (variable_slot(kind), kind_name(kind));

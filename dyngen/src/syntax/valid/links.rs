@@ -4,7 +4,7 @@
 
 use super::inertia::check_inertia;
 use super::names::{Quantity, Uses, SYSTEMATIC};
-use super::values::{as_number, check_constant, show};
+use super::values::{as_number, check_constant, no_angle, show};
 use super::ErrorList;
 use crate::syntax::ast::{LinkRow, LinkValue, Value, LINK_FIELDS};
 use crate::syntax::diagnostics::suggest;
@@ -167,6 +167,7 @@ impl Reading {
             return;
         }
         for (k, v) in vs.iter().enumerate() {
+            no_angle(v, &format!("`com` of link {}", self.n), errs);
             self.slot(1 + k, v, Quantity::Length, errs, uses);
             self.values.com[k] = v.expr.clone();
         }

@@ -29,6 +29,20 @@ pub(super) fn check_constant(v: &Value, errs: &mut ErrorList) {
     no_joint_var(v, errs);
 }
 
+/// A value in a length slot (`slot`, e.g. "`d` of joint 2"): no angle literal, which
+/// would otherwise be taken silently as that many metres.
+pub(super) fn no_angle(v: &Value, slot: &str, errs: &mut ErrorList) {
+    if let Some((literal, span)) = v.angles.first() {
+        errs.push(
+            *span,
+            format!(
+                "`{literal}` is an angle, but {slot} is a length: write it in metres, \
+                 without `deg`, `rad` or `pi`"
+            ),
+        );
+    }
+}
+
 fn no_joint_var(v: &Value, errs: &mut ErrorList) {
     if let Some((spelled, span)) = v.joint_vars.first() {
         errs.push(
