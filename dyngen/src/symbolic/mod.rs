@@ -158,10 +158,9 @@ impl Derivation {
 fn plain(p: &Poly) -> Result<PolyData, DeriveError> {
     let mut terms = Vec::with_capacity(p.nterms());
     for t in p {
-        let num = i128::try_from(t.coefficient.numerator())
-            .map_err(|_| DeriveError::TooLarge("a coefficient exceeds 128 bits".into()))?;
-        let den = i128::try_from(t.coefficient.denominator())
-            .map_err(|_| DeriveError::TooLarge("a coefficient exceeds 128 bits".into()))?;
+        let coeff = ring::ratio_of(&t.coefficient).ok_or_else(|| {
+            DeriveError::TooLarge("a coefficient is outside the range of f64 and i128".into())
+        })?;
         let vars = t
             .exponents
             .iter()
@@ -169,10 +168,7 @@ fn plain(p: &Poly) -> Result<PolyData, DeriveError> {
             .filter(|(_, e)| **e > 0)
             .map(|(i, e)| (i, *e))
             .collect();
-        terms.push(Term {
-            coeff: Ratio { num, den },
-            vars,
-        });
+        terms.push(Term { coeff, vars });
     }
     Ok(PolyData { terms })
 }

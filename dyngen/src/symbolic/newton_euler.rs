@@ -23,12 +23,13 @@
 //! contribute nothing and are cut. The forward pass (ω, ω̇, v̇) is the textbook one.
 
 use super::optimize::{Instr, Op, Program, Slot};
-use super::ring::{Layout, Poly};
+use super::ring::{ratio_of, Layout, Poly};
 use super::setup::{JointPolys, Setup};
 use super::spec::Ratio;
 use crate::model::{Convention, JointKind};
 use std::collections::BTreeMap;
 use std::hash::{BuildHasherDefault, Hasher};
+use symbolica::prelude::*;
 
 mod composite;
 mod reassociate;
@@ -116,6 +117,13 @@ enum Node {
     Sub(Id, Id),
     Mul(Id, Id),
     Neg(Id),
+}
+
+/// A folded constant: the exact result, or where that overflows `i128` the nearest
+/// `f64` of it (products of the sines and cosines of constant angles), which the
+/// emitted code would round to anyway.
+fn fold(exact: Option<Ratio>, approx: f64) -> Option<Ratio> {
+    exact.or_else(|| Ratio::near_f64(approx))
 }
 
 /// A hash-consed expression graph with constant folding.
@@ -206,7 +214,7 @@ impl Graph {
             return a;
         }
         if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
-            return self.konst(x.checked_add(y));
+            return self.konst(fold(x.checked_add(y), x.to_f64() + y.to_f64()));
         }
         if let Some(y) = self.neg_of(b) {
             return self.sub(a, y);
@@ -229,7 +237,8 @@ impl Graph {
             return ZERO;
         }
         if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
-            return self.konst(y.checked_neg().and_then(|y| x.checked_add(y)));
+            let exact = y.checked_neg().and_then(|y| x.checked_add(y));
+            return self.konst(fold(exact, x.to_f64() - y.to_f64()));
         }
         if let Some(y) = self.neg_of(b) {
             return self.add(a, y);
@@ -257,7 +266,9 @@ impl Graph {
             return a;
         }
         match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => return self.konst(x.checked_mul(y)),
+            (Some(x), Some(y)) => {
+                return self.konst(fold(x.checked_mul(y), x.to_f64() * y.to_f64()))
+            }
             (Some(x), None) if x == Ratio::int(-1) => return self.neg(b),
             (None, Some(y)) if y == Ratio::int(-1) => return self.neg(a),
             _ => {}
@@ -427,13 +438,7 @@ impl Ne<'_> {
         let tail = self.l.tail;
         let mut out = G::new();
         for t in p {
-            let num = i128::try_from(t.coefficient.numerator()).ok();
-            let den = i128::try_from(t.coefficient.denominator()).ok();
-            let c = match (num, den) {
-                (Some(n), Some(d)) => Ratio::new(n, d),
-                _ => None,
-            };
-            let mut node = self.g.konst(c);
+            let mut node = self.g.konst(ratio_of(&t.coefficient));
             for (v, e) in t.exponents[..tail].iter().enumerate() {
                 for _ in 0..*e {
                     let x = self.g.var(v);
@@ -1102,72 +1107,64 @@ fn choose_pivots(
         };
         (deg, tie, m.clone())
     };
-    // Each pivot: (column, row over monomials, combination of a_k).
-    type Row = BTreeMap<Mono, Ratio>;
-    type Rhs = BTreeMap<usize, Ratio>;
+    // Each pivot: (column, row over monomials, combination of a_k), in exact rationals
+    // (the sines and cosines of constant angles make long ones); rounded at the end.
+    type Row = BTreeMap<Mono, Rational>;
+    type Rhs = BTreeMap<usize, Rational>;
     let mut done: Vec<(Mono, Row, Rhs)> = Vec::new();
-    let sub_scaled =
-        |x: &mut BTreeMap<Mono, Ratio>, y: &BTreeMap<Mono, Ratio>, c: Ratio| -> Option<()> {
-            for (m, v) in y {
-                let e = x.get(m).copied().unwrap_or(Ratio::ZERO);
-                let n = e.checked_add(v.checked_mul(c)?.checked_neg()?)?;
-                if n.is_zero() {
-                    x.remove(m);
-                } else {
-                    x.insert(m.clone(), n);
-                }
-            }
-            Some(())
-        };
-    let sub_scaled_rhs = |x: &mut Rhs, y: &Rhs, c: Ratio| -> Option<()> {
+    fn sub_scaled<K: Ord + Clone>(
+        x: &mut BTreeMap<K, Rational>,
+        y: &BTreeMap<K, Rational>,
+        c: &Rational,
+    ) {
         for (m, v) in y {
-            let e = x.get(m).copied().unwrap_or(Ratio::ZERO);
-            let n = e.checked_add(v.checked_mul(c)?.checked_neg()?)?;
-            if n.is_zero() {
+            let e = x.get(m).cloned().unwrap_or_else(|| Q.zero());
+            let n = Q.sub(&e, &Q.mul(v, c));
+            if Q.is_zero(&n) {
                 x.remove(m);
             } else {
-                x.insert(*m, n);
+                x.insert(m.clone(), n);
             }
         }
-        Some(())
-    };
+    }
     for (k, a) in coefficients.iter().enumerate() {
         let mut row = Row::new();
         for t in a {
-            let n = i128::try_from(t.coefficient.numerator()).ok()?;
-            let d = i128::try_from(t.coefficient.denominator()).ok()?;
-            row.insert(t.exponents[tail..].to_vec(), Ratio::new(n, d)?);
+            row.insert(t.exponents[tail..].to_vec(), t.coefficient.clone());
         }
         let mut rhs = Rhs::new();
-        rhs.insert(k, Ratio::ONE);
+        rhs.insert(k, Q.one());
         for (col, prow, prhs) in &done {
-            if let Some(c) = row.get(col).copied() {
-                sub_scaled(&mut row, prow, c)?;
-                sub_scaled_rhs(&mut rhs, prhs, c)?;
+            if let Some(c) = row.get(col).cloned() {
+                sub_scaled(&mut row, prow, &c);
+                sub_scaled(&mut rhs, prhs, &c);
             }
         }
         let col = row.keys().min_by_key(|m| key(m))?.clone();
-        let c = row[&col];
-        let inv = Ratio::ONE.checked_div(c)?;
+        let inv = Q.inv(&row[&col]);
         for v in row.values_mut() {
-            *v = v.checked_mul(inv)?;
+            *v = Q.mul(&*v, &inv);
         }
         for v in rhs.values_mut() {
-            *v = v.checked_mul(inv)?;
+            *v = Q.mul(&*v, &inv);
         }
         for (_, prow, prhs) in done.iter_mut() {
-            if let Some(e) = prow.get(&col).copied() {
-                sub_scaled(prow, &row, e)?;
-                sub_scaled_rhs(prhs, &rhs, e)?;
+            if let Some(e) = prow.get(&col).cloned() {
+                sub_scaled(prow, &row, &e);
+                sub_scaled(prhs, &rhs, &e);
             }
         }
         done.push((col, row, rhs));
     }
-    Some(
-        done.into_iter()
-            .map(|(col, _, rhs)| (col, rhs.into_iter().collect()))
-            .collect(),
-    )
+    done.into_iter()
+        .map(|(col, _, rhs)| {
+            let combo = rhs
+                .into_iter()
+                .map(|(k, v)| Some((k, ratio_of(&v)?)))
+                .collect::<Option<Vec<_>>>()?;
+            Some((col, combo))
+        })
+        .collect()
 }
 
 /// A program's graph in one of its forms (as built, [`factored`] or [`reassociate`]d),

@@ -506,9 +506,12 @@ impl Printer<'_> {
     }
 
     fn number(&self, r: Ratio) -> String {
+        let text = super::text::number(r);
         match self.style {
-            Style::Latex if r.den != 1 => format!("\\frac{{{}}}{{{}}}", r.num, r.den),
-            _ => r.to_string(),
+            Style::Latex if r.den != 1 && text.contains('/') => {
+                format!("\\frac{{{}}}{{{}}}", r.num, r.den)
+            }
+            _ => text,
         }
     }
 

@@ -5,7 +5,9 @@
 //! a₁…a_K are a basis of the ℚ-span of all p_t, built greedily in a fixed order
 //! (entries M₁₁, M₁₂, …, M_NN, then g₁…g_N; within an entry, monomials by degree,
 //! then by exponents) from the p_t themselves, each scaled to coprime integer
-//! coefficients with a positive leading term. Each p_t is then an exact rational
+//! coefficients with a positive leading term (or, where those integers would be longer
+//! than an `f64`'s 53 bits, as with the sines and cosines of constant angles, scaled to
+//! a leading coefficient 1). Each p_t is then an exact rational
 //! combination of the a_k, so every entry becomes linear in a.
 
 use super::ring::{Layout, Poly};
@@ -40,6 +42,12 @@ fn axpy(y: &mut Sparse, f: &Rational, x: &Sparse) {
             y.remove(k);
         }
     }
+}
+
+/// Whether numerator and denominator have at most 53 bits (as long as an `f64`'s).
+fn short(r: &Rational) -> bool {
+    let fits = |x: Integer| i128::try_from(x).is_ok_and(|v| v.unsigned_abs() <= 1 << 53);
+    fits(r.numerator()) && fits(r.denominator())
 }
 
 /// Finds the coefficients for `entries` (polynomials in the stage-1 layout whose
@@ -107,7 +115,14 @@ pub fn regroup(
             }
             // The leading term in Symbolica's own (deterministic) term order.
             let lead = terms.last().map(|(_, c)| c.is_negative()).unwrap_or(false);
-            let scale = if lead { Q.neg(&content) } else { content };
+            let mut scale = if lead { Q.neg(&content) } else { content };
+            // Coprime integers are long where the sines and cosines of constant angles
+            // enter: then the leading coefficient is 1 instead.
+            if !terms.iter().all(|(_, c)| short(&Q.div(c, &scale))) {
+                if let Some((_, c)) = terms.last() {
+                    scale = c.clone();
+                }
+            }
             let mut def = l.zero();
             for (pexp, coeff) in &terms {
                 let mut e = vec![0u16; cfg];

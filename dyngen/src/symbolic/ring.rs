@@ -10,6 +10,7 @@
 //! reduction modulo these relations leaves every s_i with degree at most one — a
 //! canonical form in which equal quantities are equal polynomials.
 
+use super::spec::Ratio;
 use crate::model::JointKind;
 use std::sync::Arc;
 use symbolica::prelude::*;
@@ -172,6 +173,51 @@ impl Layout {
             }
             JointKind::Prismatic => p.derivative(self.q(i)),
         }
+    }
+}
+
+/// A coefficient as an `i128` [`Ratio`]: exact when numerator and denominator fit,
+/// else the nearest `f64` (exactly, as a dyadic fraction), which is what the emitted
+/// code computes with anyway. Exact rationals with long numerators and denominators
+/// come from the sines and cosines of constant angles ([`super::setup`]). `None` above
+/// about 10²² ([`Ratio::near_f64`]).
+pub fn ratio_of(c: &Rational) -> Option<Ratio> {
+    // Symbolica keeps rationals in lowest terms with a positive denominator.
+    if let (Ok(num), Ok(den)) = (
+        i128::try_from(c.numerator()),
+        i128::try_from(c.denominator()),
+    ) {
+        return Some(Ratio { num, den });
+    }
+    let (n, d) = (c.numerator().to_string(), c.denominator().to_string());
+    Ratio::near_f64(approx_quotient(&n, &d))
+}
+
+/// n/d for integers written in decimal (d > 0), to within an ulp or two: the leading
+/// 30 digits of each, scaled by the difference of their lengths.
+fn approx_quotient(n: &str, d: &str) -> f64 {
+    let (neg, n) = match n.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, n),
+    };
+    let lead = |s: &str| -> (f64, i32) {
+        let k = s.len().min(30);
+        let head: f64 = s[..k].parse().unwrap_or(f64::NAN);
+        (head, (s.len() - k) as i32)
+    };
+    let ((hn, en), (hd, ed)) = (lead(n), lead(d));
+    let q = hn / hd;
+    let x: f64 = format!("{q:e}")
+        .split_once('e')
+        .and_then(|(m, e)| {
+            let e: i32 = e.parse().ok()?;
+            format!("{m}e{}", e + en - ed).parse().ok()
+        })
+        .unwrap_or(f64::NAN);
+    if neg {
+        -x
+    } else {
+        x
     }
 }
 

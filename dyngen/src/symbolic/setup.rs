@@ -1,7 +1,10 @@
 //! From the [`RobotSpec`] to polynomials: assigns the stage-1 variables and lowers
 //! every value slot. Constant angles that are multiples of π/2 get exact sines and
-//! cosines (0, ±1); any other constant angle gets a (sin, cos) pair of tail variables,
-//! evaluated numerically in `coefficients()`.
+//! cosines (0, ±1); any other constant angle (`0.3`, `55deg`, `pi/6`) gets a rational
+//! point of the unit circle within 2·10⁻¹⁶ of (cos, sin) ([`unit_circle_point`]), so its
+//! sine and cosine are numbers that the coefficients absorb, and s² + c² = 1 holds
+//! exactly. Only an angle with a parameter in it gets a (sin, cos) pair of tail
+//! variables, evaluated numerically in `coefficients()`.
 
 use super::ring::{Layout, Poly, V3};
 use super::spec::{Elementary, Expr, Ratio, RobotSpec};
@@ -13,9 +16,9 @@ use crate::model::JointKind;
 pub enum TailVar {
     /// A user parameter.
     Param(String),
-    /// sin of a constant angle.
+    /// sin of an angle with a parameter in it.
     Sin(Expr),
-    /// cos of a constant angle.
+    /// cos of an angle with a parameter in it.
     Cos(Expr),
     /// π where it enters a length or an inertial value.
     Pi,
@@ -89,6 +92,56 @@ fn exact_cos_sin(k: i64) -> (i128, i128) {
     }
 }
 
+/// A rational point (c, s) of the unit circle, c² + s² = 1 exactly, within about
+/// 2·10⁻¹⁶ of (cos θ, sin θ) for θ = r + p·π: θ less its nearest multiple k·π/2 is
+/// φ ∈ [−π/4, π/4]; t = tan(φ/2) is replaced by its first continued-fraction
+/// convergent u/v within 2⁻⁵⁵ (v < 2³⁶); then (c, s) = ((v² − u²), 2uv)/(v² + u²),
+/// turned by the k quarter turns exactly. `None` if an intermediate overflows.
+pub fn unit_circle_point(r: Ratio, p: Ratio) -> Option<(Ratio, Ratio)> {
+    use std::f64::consts::PI;
+    // k from the exact p (θ/(π/2) = 2p + 2r/π); φ = r + (p − k/2)·π, with the
+    // multiple of π exact until the last product.
+    let k = (2.0 * p.to_f64() + 2.0 * r.to_f64() / PI).round();
+    let rest = p.checked_add(Ratio::new(-(k as i128), 2)?)?;
+    let phi = r.to_f64() + rest.to_f64() * PI;
+    let (u, v) = convergent((phi / 2.0).tan(), 2f64.powi(-55))?;
+    let (u2, v2) = (u.checked_mul(u)?, v.checked_mul(v)?);
+    let d = u2.checked_add(v2)?;
+    let c = Ratio::new(v2 - u2, d)?;
+    let s = Ratio::new(u.checked_mul(2 * v)?, d)?;
+    let neg = |x: Ratio| x.checked_neg();
+    Some(match (k as i64).rem_euclid(4) {
+        0 => (c, s),
+        1 => (neg(s)?, c),
+        2 => (neg(c)?, neg(s)?),
+        _ => (s, neg(c)?),
+    })
+}
+
+/// The first convergent u/v of x's continued fraction with |x − u/v| ≤ tol (or the
+/// last one before v exceeds 2³⁶), for |x| ≤ 1.
+fn convergent(x: f64, tol: f64) -> Option<(i128, i128)> {
+    let r = Ratio::from_f64(x)?;
+    let (mut num, mut den) = (r.num, r.den);
+    // h/k: the convergents' numerators and denominators, two at a time.
+    let (mut h0, mut h1, mut k0, mut k1) = (0i128, 1i128, 1i128, 0i128);
+    loop {
+        let a = num.div_euclid(den);
+        let (h2, k2) = (a.checked_mul(h1)? + h0, a.checked_mul(k1)? + k0);
+        if k2 > 1 << 36 {
+            return Some((h1, k1));
+        }
+        (h0, h1, k0, k1) = (h1, h2, k1, k2);
+        let rem = num - a * den;
+        let err = (r.num.checked_mul(k1)? - r.den.checked_mul(h1)?).abs() as f64
+            / (r.den as f64 * k1 as f64);
+        if rem == 0 || err <= tol {
+            return Some((h1, k1));
+        }
+        (num, den) = (den, rem);
+    }
+}
+
 struct Builder {
     tail: Vec<TailVar>,
     pairs: Vec<(usize, usize)>,
@@ -102,9 +155,9 @@ impl Builder {
         self.tail.push(v);
         self.tail.len() - 1
     }
-    /// Registers the angle's (sin, cos) pair unless it is exact.
+    /// Registers the angle's (sin, cos) pair unless it is a constant.
     fn angle(&mut self, e: &Expr) {
-        if quarter_turns(e).is_none() {
+        if constant_trig(e).is_none() {
             let s = self.tail_index(TailVar::Sin(e.clone()));
             let c = self.tail_index(TailVar::Cos(e.clone()));
             if !self.pairs.contains(&(s, c)) {
@@ -300,13 +353,22 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
     })
 }
 
-/// (cos, sin) of a constant angle: exact for multiples of π/2, else tail variables.
+/// (cos, sin) of an angle without a parameter: exact for multiples of π/2, else a
+/// rational point of the unit circle; `None` for an angle with a parameter.
+fn constant_trig(e: &Expr) -> Option<(Ratio, Ratio)> {
+    if let Some(k) = quarter_turns(e) {
+        let (c, s) = exact_cos_sin(k);
+        return Some((Ratio::int(c), Ratio::int(s)));
+    }
+    let (r, p) = e.as_rational_plus_pi()?;
+    unit_circle_point(r, p)
+}
+
+/// (cos, sin) of an angle: numbers for a constant one ([`constant_trig`]), else tail
+/// variables.
 fn trig_of(layout: &Layout, tail: &[TailVar], e: &Expr) -> (Poly, Poly) {
-    match quarter_turns(e) {
-        Some(k) => {
-            let (c, s) = exact_cos_sin(k);
-            (layout.rational(c, 1), layout.rational(s, 1))
-        }
+    match constant_trig(e) {
+        Some((c, s)) => (layout.rational(c.num, c.den), layout.rational(s.num, s.den)),
         None => {
             let c = tail
                 .iter()

@@ -27,7 +27,7 @@ pub fn poly_text(p: &PolyData, name: &dyn Fn(usize) -> String) -> String {
         }
         let mut factors: Vec<String> = Vec::new();
         if mag != Ratio::ONE || t.vars.is_empty() {
-            factors.push(mag.to_string());
+            factors.push(number(mag));
         }
         for (v, e) in &t.vars {
             let nm = name(*v);
@@ -106,5 +106,16 @@ pub fn tail_name(t: &TailVar) -> String {
         TailVar::Sin(e) => format!("sin({e})"),
         TailVar::Cos(e) => format!("cos({e})"),
         TailVar::Pi => "pi".into(),
+    }
+}
+
+/// A coefficient as text: `3`, `1/2`, or, for one with more digits than an `f64`
+/// holds (from the sine or cosine of a constant angle), its decimal value.
+pub fn number(r: Ratio) -> String {
+    const DIGITS: i128 = 1 << 53;
+    if r.den > DIGITS || r.num.abs() > DIGITS {
+        format!("{}", r.to_f64())
+    } else {
+        r.to_string()
     }
 }
