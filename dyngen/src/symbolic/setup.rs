@@ -103,7 +103,9 @@ pub fn unit_circle_point(r: Ratio, p: Ratio) -> Option<(Ratio, Ratio)> {
     // multiple of π exact until the last product.
     let k = (2.0 * p.to_f64() + 2.0 * r.to_f64() / PI).round();
     let rest = p.checked_add(Ratio::new(-(k as i128), 2)?)?;
-    let phi = r.to_f64() + rest.to_f64() * PI;
+    // π = PI + PI_LO: one rounding in the fused r + rest·PI, then the rest of π.
+    const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+    let phi = rest.to_f64().mul_add(PI, r.to_f64()) + rest.to_f64() * PI_LO;
     let (u, v) = convergent((phi / 2.0).tan(), 2f64.powi(-55))?;
     let (u2, v2) = (u.checked_mul(u)?, v.checked_mul(v)?);
     let d = u2.checked_add(v2)?;
@@ -422,4 +424,61 @@ fn lower(layout: &Layout, tail: &[TailVar], e: &Expr) -> Result<Poly, DeriveErro
         },
         Expr::Pow(x, k) => lower(layout, tail, x)?.pow(*k as usize),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// (c, s) lies on the unit circle exactly and within 3·10⁻¹⁶ of (cos θ, sin θ),
+    /// for angles given as numbers, as degrees (multiples of π) and around every
+    /// quarter turn.
+    #[test]
+    fn unit_circle_points_are_exact_and_close() {
+        // Angles whose f64 value is exact (r = k/32, up to 12.5 rad) or small (p·π up
+        // to 45°), so that libm's cos and sin are a reference to half an ulp.
+        let mut cases: Vec<(Ratio, Ratio)> = Vec::new();
+        for k in -400..=400 {
+            cases.push((Ratio::new(k, 32).unwrap(), Ratio::ZERO));
+        }
+        for k in -180..=180 {
+            cases.push((Ratio::ZERO, Ratio::new(k, 720).unwrap()));
+        }
+        cases.push((Ratio::new(1, 1_000_000_000).unwrap(), Ratio::ZERO));
+        for (r, p) in cases {
+            let theta = r.to_f64() + p.to_f64() * std::f64::consts::PI;
+            let (c, s) = unit_circle_point(r, p).expect("fits");
+            // c² + s² − 1 = 0, i.e. cₙ² s_d² + sₙ² c_d² − c_d² s_d² = 0: too long for
+            // i128, so checked modulo three primes near 2⁶¹.
+            for m in [
+                2_305_843_009_213_693_951i128,
+                2_305_843_009_213_693_921,
+                2_305_843_009_213_693_907,
+            ] {
+                let sq = |x: i128| (x.rem_euclid(m) * x.rem_euclid(m)) % m;
+                let (cn, cd, sn, sd) = (sq(c.num), sq(c.den), sq(s.num), sq(s.den));
+                let lhs = (cn * sd % m + sn * cd % m) % m;
+                assert_eq!(lhs, cd * sd % m, "{r:?} + {p:?}π: not on the circle");
+            }
+            let err = (c.to_f64() - theta.cos())
+                .abs()
+                .max((s.to_f64() - theta.sin()).abs());
+            assert!(err <= 3e-16, "θ = {theta}: {err:e}");
+        }
+        // A quarter turn more turns the point exactly: (c, s) → (−s, c).
+        for k in [-7, 1, 25, 90] {
+            let p = Ratio::new(k, 180).unwrap();
+            let (c, s) = unit_circle_point(Ratio::ZERO, p).unwrap();
+            let turned = p.checked_add(Ratio::new(1, 2).unwrap()).unwrap();
+            let (c2, s2) = unit_circle_point(Ratio::ZERO, turned).unwrap();
+            assert_eq!((c2, s2), (s.checked_neg().unwrap(), c), "{k} degrees");
+        }
+        // A quarter turn itself is exact (constant_trig takes quarter_turns first).
+        let q = Expr::Mul(
+            Box::new(Expr::Num(Ratio::new(1, 2).unwrap())),
+            Box::new(Expr::Pi),
+        );
+        assert_eq!(constant_trig(&q), Some((Ratio::ZERO, Ratio::ONE)));
+        assert_eq!(constant_trig(&Expr::Param("t".into())), None);
+    }
 }
