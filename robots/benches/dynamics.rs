@@ -39,7 +39,7 @@ use dyngen::nalgebra::SVector;
 use dyngen::{Dynamics, JointKind};
 use robots::planar2r::{Planar2R, Planar2RParams};
 use robots::{
-    anthropomorphic, cylindrical, panda, puma560, scara, stanford, ur5, Anthropomorphic3R,
+    anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5, Anthropomorphic3R, CurvedWrist,
     Cylindrical, Panda, Puma560, Scara, Stanford, Ur5,
 };
 use std::hint::black_box;
@@ -90,6 +90,7 @@ fn main() {
     bench.robot::<Puma560, 6, { Puma560::K }>(&puma560::rtb_params(), (0.0, 0.0));
     bench.robot::<Ur5, 6, { Ur5::K }>(&ur5::rtb_params(), (0.0, 0.0));
     bench.robot::<Stanford, 6, { Stanford::K }>(&stanford::rtb_params(), (0.3, 1.3));
+    bench.robot::<CurvedWrist, 6, { CurvedWrist::K }>(&curved_wrist::sample_params(), (0.0, 0.0));
     bench.robot::<Panda, 7, { Panda::K }>(&panda::rtb_params(), (0.0, 0.0));
 
     bench.finish();

@@ -41,6 +41,7 @@
 #![forbid(unsafe_code)]
 
 pub mod anthropomorphic;
+pub mod curved_wrist;
 pub mod cylindrical;
 pub mod panda;
 pub mod planar2r;
@@ -50,6 +51,7 @@ pub mod stanford;
 pub mod ur5;
 
 pub use anthropomorphic::{Anthropomorphic3R, Anthropomorphic3RParams};
+pub use curved_wrist::{CurvedWrist, CurvedWristParams};
 pub use cylindrical::{Cylindrical, CylindricalParams};
 pub use panda::{Panda, PandaParams};
 pub use planar2r::{Planar2R, Planar2RParams};

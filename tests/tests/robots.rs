@@ -270,6 +270,12 @@ robot_tests!(
 );
 robot_tests!(ur5, robots::Ur5, robots::ur5::rtb_params(), (0.0, 0.0));
 robot_tests!(
+    curved_wrist,
+    robots::CurvedWrist,
+    robots::curved_wrist::sample_params(),
+    (0.0, 0.0)
+);
+robot_tests!(
     panda,
     robots::Panda,
     robots::panda::rtb_params(),

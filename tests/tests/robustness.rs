@@ -299,6 +299,12 @@ robustness!(
     (0.2, 1.0)
 );
 robustness!(
+    curved_wrist,
+    robots::CurvedWrist,
+    robots::curved_wrist::sample_params(),
+    (0.0, 0.0)
+);
+robustness!(
     anthropomorphic,
     robots::Anthropomorphic3R,
     robots::anthropomorphic::sample_params(),
