@@ -277,12 +277,12 @@ fn check(what: &str, p: &Poly, budget: &Budget) -> Result<(), DeriveError> {
     Ok(())
 }
 
-/// The derivation itself. Must run inside the Symbolica session.
+/// The derivation itself, as the list of its steps. Must run inside the Symbolica
+/// session.
 fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, DeriveError> {
     let start = std::time::Instant::now();
-    let st = setup::setup(spec)?;
-    let l = &st.layout;
-    let n = l.n;
+    let setup = setup::setup(spec)?;
+    let l = &setup.layout;
     let timing = std::env::var_os("DYNGEN_TIMING").is_some();
     let step = std::cell::Cell::new(std::time::Instant::now());
     let lap = |what: &str| {
@@ -294,21 +294,93 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         }
         step.set(std::time::Instant::now());
     };
-    let motion = kinematics::moving_frames(l, &st.joints, st.convention);
+    // Stage 1, in the model's parameters: T and U, and from them M, g; friction.
+    let lagrangian = lagrangian_terms(&setup, &budget, &lap)?;
+    // The dynamic coefficients a_k; every entry linear in them (stage 2).
+    let (rg, k_dynamics) = regrouped(l, lagrangian, &budget, &lap)?;
+    let l2 = stage2_layout(l, rg.coefficients.len());
+    let in_a = stage2_entries(&l2, &rg);
+    let christoffel = christoffel_terms(&l2, &in_a, &budget, &lap)?;
+    let coefficients = coefficient_definitions(l, &rg.coefficients)?;
+    // The generated functions: Newton–Euler or expanded closed forms.
+    let programs = emitted_programs(
+        &setup,
+        &l2,
+        &rg.coefficients,
+        k_dynamics,
+        &in_a,
+        &christoffel,
+        &lap,
+    )?;
+    let all = |v: &[Poly]| v.iter().map(plain).collect::<Result<Vec<_>, _>>();
+    Ok(Derivation {
+        spec: spec.clone(),
+        kinds: l.kinds.clone(),
+        params: spec.parameters(),
+        tail: setup.tail.clone(),
+        coefficients,
+        mass: all(&in_a.mass)?,
+        coriolis: all(&christoffel.coriolis)?,
+        coriolis_vector: all(&christoffel.coriolis_vector)?,
+        gravity: all(&in_a.gravity)?,
+        friction: all(&in_a.friction)?,
+        tau: all(&christoffel.tau)?,
+        kinetic: plain(&christoffel.kinetic)?,
+        potential: plain(&in_a.potential)?,
+        k_dynamics,
+        seconds: start.elapsed().as_secs_f64(),
+        programs,
+    })
+}
+
+/// The terms of the Lagrangian formulation in the model's parameters (stage 1).
+struct Lagrangian {
+    /// M(q) = ∂²T/∂q̇², with the rotor inertias G² J_m on the diagonal; row-major.
+    mass: Vec<Poly>,
+    /// g(q) = ∂U/∂q.
+    gravity: Vec<Poly>,
+    /// Joint friction F_v q̇ + F_c sign(q̇).
+    friction: Vec<Poly>,
+    /// U up to a constant (its q-independent terms dropped).
+    potential: Poly,
+}
+
+/// Moving frames, T and U, then M, g, friction and U in the stage-1 ring.
+fn lagrangian_terms(
+    setup: &setup::Setup,
+    budget: &Budget,
+    lap: &dyn Fn(&str),
+) -> Result<Lagrangian, DeriveError> {
+    let l = &setup.layout;
+    let motion = kinematics::moving_frames(l, &setup.joints, setup.convention);
     lap("moving frames");
-    let t = lagrange::kinetic_energy(l, &st.joints, &motion);
+    let t = lagrange::kinetic_energy(l, &setup.joints, &motion);
     lap("kinetic energy");
-    check("the kinetic energy", &t, &budget)?;
-    let u = lagrange::potential_energy(l, &st.joints, &motion, &st.gravity);
-    let mut m1 = lagrange::mass_matrix(l, &t);
-    for (i, j) in st.joints.iter().enumerate() {
+    check("the kinetic energy", &t, budget)?;
+    let u = lagrange::potential_energy(l, &setup.joints, &motion, &setup.gravity);
+    Ok(Lagrangian {
+        mass: mass_with_rotors(l, &setup.joints, &t),
+        gravity: lagrange::gravity(l, &u),
+        friction: friction(l, &setup.joints),
+        potential: up_to_constant(l, &u),
+    })
+}
+
+/// M = ∂²T/∂q̇², plus each joint's reflected rotor inertia G² J_m on its diagonal.
+fn mass_with_rotors(l: &Layout, joints: &[setup::JointPolys], t: &Poly) -> Vec<Poly> {
+    let n = l.n;
+    let mut m1 = lagrange::mass_matrix(l, t);
+    for (i, j) in joints.iter().enumerate() {
         if let Some(jr) = &j.rotor {
             m1[i * n + i] = &m1[i * n + i] + jr;
         }
     }
-    let g1 = lagrange::gravity(l, &u);
-    let f1: Vec<Poly> = st
-        .joints
+    m1
+}
+
+/// Joint friction F_v q̇_i + F_c sign(q̇_i), zero where not modelled.
+fn friction(l: &Layout, joints: &[setup::JointPolys]) -> Vec<Poly> {
+    joints
         .iter()
         .enumerate()
         .map(|(i, j)| {
@@ -321,10 +393,13 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             }
             f
         })
-        .collect();
-    // U up to a constant: drop the terms that do not depend on q.
+        .collect()
+}
+
+/// U up to a constant: drop the terms that do not depend on q.
+fn up_to_constant(l: &Layout, u: &Poly) -> Poly {
     let mut u_var = l.zero();
-    for term in &u {
+    for term in u {
         if term.exponents[..l.tail].iter().any(|e| *e > 0) {
             let mono = l
                 .zero()
@@ -332,164 +407,219 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
             u_var = &u_var + &mono;
         }
     }
+    u_var
+}
 
+/// The dynamic coefficients a_k ([`regroup`]) of M's upper triangle, g, friction and
+/// U, and how many of them enter τ (those of U come after).
+fn regrouped(
+    l: &Layout,
+    lagrangian: Lagrangian,
+    budget: &Budget,
+    lap: &dyn Fn(&str),
+) -> Result<(regroup::Regrouped, usize), DeriveError> {
+    let n = l.n;
     // Regroup over M's upper triangle, g, friction; then U (which may add
     // coefficients of its own, after those of τ).
     let mut entries = Vec::new();
     for j in 0..n {
         for k in j..n {
-            entries.push(m1[j * n + k].clone());
+            entries.push(lagrangian.mass[j * n + k].clone());
         }
     }
-    entries.extend(g1.iter().cloned());
-    entries.extend(f1.iter().cloned());
+    entries.extend(lagrangian.gravity);
+    entries.extend(lagrangian.friction);
     let n_dyn_entries = entries.len();
-    entries.push(u_var);
+    entries.push(lagrangian.potential);
     lap("M, g, U");
     let rg = regroup::regroup(l, &entries, budget.max_coefficients)?;
     lap("regrouping");
-    let kk = rg.coefficients.len();
     let k_dynamics = rg.entries[..n_dyn_entries]
         .iter()
         .flat_map(|e| e.iter().flat_map(|(_, lam)| lam.keys().copied()))
         .max()
         .map(|k| k + 1)
         .unwrap_or(0);
+    Ok((rg, k_dynamics))
+}
 
-    let a_names: Vec<String> = (1..=kk).map(|k| format!("a{k}")).collect();
-    let l2 = Layout::new(&l.kinds, &a_names, &[], "s2");
+/// The stage-2 ring: the configuration variables of `l`, then a₁…a_K.
+fn stage2_layout(l: &Layout, k: usize) -> Layout {
+    let a_names: Vec<String> = (1..=k).map(|k| format!("a{k}")).collect();
+    Layout::new(&l.kinds, &a_names, &[], "s2")
+}
+
+/// M, g, friction and U linear in the dynamic coefficients a (stage 2).
+struct LinearInA {
+    /// M(q), row-major.
+    mass: Vec<Poly>,
+    /// g(q).
+    gravity: Vec<Poly>,
+    /// Joint friction.
+    friction: Vec<Poly>,
+    /// U up to a constant.
+    potential: Poly,
+}
+
+/// The regrouped entries as stage-2 polynomials, M filled in from its upper triangle.
+fn stage2_entries(l2: &Layout, rg: &regroup::Regrouped) -> LinearInA {
+    let n = l2.n;
     let mut mass = vec![l2.zero(); n * n];
     let mut idx = 0;
     for j in 0..n {
         for k in j..n {
-            let e = regroup::to_stage2(&l2, &rg.entries[idx]);
+            let e = regroup::to_stage2(l2, &rg.entries[idx]);
             mass[j * n + k] = e.clone();
             mass[k * n + j] = e;
             idx += 1;
         }
     }
     let gravity: Vec<Poly> = (0..n)
-        .map(|j| regroup::to_stage2(&l2, &rg.entries[idx + j]))
+        .map(|j| regroup::to_stage2(l2, &rg.entries[idx + j]))
         .collect();
     idx += n;
     let friction: Vec<Poly> = (0..n)
-        .map(|j| regroup::to_stage2(&l2, &rg.entries[idx + j]))
+        .map(|j| regroup::to_stage2(l2, &rg.entries[idx + j]))
         .collect();
     idx += n;
-    let potential = regroup::to_stage2(&l2, &rg.entries[idx]);
+    let potential = regroup::to_stage2(l2, &rg.entries[idx]);
+    LinearInA {
+        mass,
+        gravity,
+        friction,
+        potential,
+    }
+}
 
-    let coriolis = lagrange::christoffel_coriolis(&l2, &mass);
+/// The terms in a that come from M by differentiation and products.
+struct Christoffel {
+    /// C(q, q̇) from the Christoffel symbols of M, row-major.
+    coriolis: Vec<Poly>,
+    /// c = C q̇.
+    coriolis_vector: Vec<Poly>,
+    /// τ = M q̈ + c + g + friction.
+    tau: Vec<Poly>,
+    /// T = ½ q̇ᵀ M q̇.
+    kinetic: Poly,
+}
+
+/// C by Christoffel symbols, c = C q̇, τ and T in a, each checked against the budget.
+fn christoffel_terms(
+    l2: &Layout,
+    in_a: &LinearInA,
+    budget: &Budget,
+    lap: &dyn Fn(&str),
+) -> Result<Christoffel, DeriveError> {
+    let n = l2.n;
+    let coriolis = lagrange::christoffel_coriolis(l2, &in_a.mass);
     lap("Christoffel symbols");
+    let coriolis_vector = coriolis_vector(l2, &coriolis, budget)?;
+    for (i, p) in coriolis.iter().enumerate() {
+        check(&format!("C_{}{}", i / n + 1, i % n + 1), p, budget)?;
+    }
+    let (tau, kinetic) = tau_and_kinetic(l2, in_a, &coriolis_vector, budget)?;
+    lap("c, tau, T in a");
+    Ok(Christoffel {
+        coriolis,
+        coriolis_vector,
+        tau,
+        kinetic,
+    })
+}
+
+/// c_k = Σ_j C_kj q̇_j.
+fn coriolis_vector(
+    l2: &Layout,
+    coriolis: &[Poly],
+    budget: &Budget,
+) -> Result<Vec<Poly>, DeriveError> {
+    let n = l2.n;
     let mut cvec = Vec::new();
     for k in 0..n {
         let mut e = l2.zero();
         for j in 0..n {
             e = &e + &(&coriolis[k * n + j] * &l2.var(l2.qd(j)));
         }
-        check(&format!("c_{}", k + 1), &e, &budget)?;
+        check(&format!("c_{}", k + 1), &e, budget)?;
         cvec.push(e);
     }
-    for (i, p) in coriolis.iter().enumerate() {
-        check(&format!("C_{}{}", i / n + 1, i % n + 1), p, &budget)?;
-    }
+    Ok(cvec)
+}
+
+/// τ_i = Σ_j M_ij q̈_j + c_i + g_i + friction_i, and T = ½ Σ_ij q̇_i M_ij q̇_j.
+fn tau_and_kinetic(
+    l2: &Layout,
+    in_a: &LinearInA,
+    cvec: &[Poly],
+    budget: &Budget,
+) -> Result<(Vec<Poly>, Poly), DeriveError> {
+    let n = l2.n;
+    let mass = &in_a.mass;
     let mut tau = Vec::new();
     let mut kinetic = l2.zero();
     for i in 0..n {
-        let mut e = &(&cvec[i] + &gravity[i]) + &friction[i];
+        let mut e = &(&cvec[i] + &in_a.gravity[i]) + &in_a.friction[i];
         for j in 0..n {
             e = &e + &(&mass[i * n + j] * &l2.var(l2.qdd(j)));
             kinetic = &kinetic + &(&(&mass[i * n + j] * &l2.var(l2.qd(i))) * &l2.var(l2.qd(j)));
         }
-        check(&format!("tau_{}", i + 1), &e, &budget)?;
+        check(&format!("tau_{}", i + 1), &e, budget)?;
         tau.push(e);
     }
     let kinetic = &kinetic * &l2.rational(1, 2);
-    lap("c, tau, T in a");
+    Ok((tau, kinetic))
+}
 
-    // Coefficients: tail-only polynomials; strip the configuration part.
-    let mut coefficients = Vec::new();
-    for c in &rg.coefficients {
+/// The definitions of the a_k: tail-only polynomials; strip the configuration part.
+fn coefficient_definitions(
+    l: &Layout,
+    coefficients: &[Poly],
+) -> Result<Vec<PolyData>, DeriveError> {
+    let mut out = Vec::new();
+    for c in coefficients {
         let mut d = plain(c)?;
         for t in &mut d.terms {
             for v in &mut t.vars {
                 v.0 -= l.tail;
             }
         }
-        coefficients.push(d);
+        out.push(d);
     }
-    let all = |v: &[Poly]| v.iter().map(plain).collect::<Result<Vec<_>, _>>();
+    Ok(out)
+}
+
+/// The programs of the generated functions, each in the customised Newton–Euler form
+/// ([`newton_euler`]) or optimised from the expanded closed form, whichever is chosen.
+fn emitted_programs(
+    setup: &setup::Setup,
+    l2: &Layout,
+    coefficients: &[Poly],
+    k_dynamics: usize,
+    in_a: &LinearInA,
+    christoffel: &Christoffel,
+    lap: &dyn Fn(&str),
+) -> Result<Programs, DeriveError> {
+    let cvec = &christoffel.coriolis_vector;
     // τ, c and g also as customised Newton–Euler programs; the smaller form is emitted.
-    let dyn_coefficients = &rg.coefficients[..k_dynamics];
-    let ne = |velocity, acceleration, gravity| {
-        let terms = newton_euler::Terms {
-            velocity,
-            acceleration,
-            gravity,
-        };
-        newton_euler::program(&st, dyn_coefficients, l2.tail, terms)
-    };
-    let (ne_tau, ne_c, ne_g, ne_nle) = (
-        ne(true, true, true),
-        ne(true, false, false),
-        ne(false, false, true),
-        ne(true, false, true),
-    );
+    let dyn_coefficients = &coefficients[..k_dynamics];
+    let ne = newton_euler_terms(setup, dyn_coefficients, l2.tail);
     lap("Newton–Euler programs");
-    let smaller = |expanded: optimize::Program, ne: Option<optimize::Program>| match ne {
-        Some(p) if p.size() < expanded.size() => p,
-        _ => expanded,
-    };
-    // Symbolica's optimisation of an expanded matrix (M, C) is the slow part of the
-    // build for large arms, and it never won where the Newton–Euler (or composite)
-    // program is well under the expanded term count: optimised, the expanded C measured
-    // 0.8–1.7 operations per term over the robots here (Stanford: 4,518 for 2,839
-    // terms, against 1,500 for Newton–Euler; the 3R arm: 184 for 110 terms, against
-    // 216, where the expanded form wins). So it is skipped when the other needs under
-    // 0.6 operations per term (a choice of speed only: both programs are exact).
-    let ne_or_expanded = |ne: Option<optimize::Program>, expanded: &[Poly]| {
-        let terms: usize = expanded.iter().map(|p| p.nterms()).sum();
-        match ne {
-            Some(p) if 10 * p.size() < 6 * terms => Ok(p),
-            ne => Ok::<_, DeriveError>(smaller(optimize::program(&l2, expanded)?, ne)),
-        }
-    };
-    let (inverse_dynamics, inverse_dynamics_direct) = match ne_tau {
-        Some(p) => (p, true),
-        None => {
-            let mut parts = Vec::new();
-            for i in 0..n {
-                for j in i..n {
-                    parts.push(mass[i * n + j].clone());
-                }
-            }
-            parts.extend(cvec.iter().cloned());
-            parts.extend(gravity.iter().cloned());
-            (optimize::program(&l2, &parts)?, false)
-        }
-    };
-    // M by composite rigid bodies, as ∂τ/∂q̈ or expanded, whichever is smallest
-    // (Stanford: 241 operations by composite bodies against 441).
-    let composite = newton_euler::mass_program(&st, dyn_coefficients, l2.tail);
-    lap("M by composite rigid bodies");
-    let by_derivative = newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, false);
-    let ne_mass = match (composite, by_derivative) {
-        (Some(x), Some(y)) => Some(smaller(x, Some(y))),
-        (x, y) => x.or(y),
-    };
-    let mass_program = ne_or_expanded(ne_mass, &mass)?;
-    lap("M program");
+    let (inverse_dynamics, inverse_dynamics_direct) =
+        inverse_dynamics_program(l2, ne.tau, in_a, cvec)?;
+    let mass_program = mass_matrix_program(setup, l2, dyn_coefficients, &in_a.mass, lap)?;
     let coriolis_program = ne_or_expanded(
-        newton_euler::matrix_program(&st, dyn_coefficients, l2.tail, true),
-        &coriolis,
+        l2,
+        newton_euler::matrix_program(setup, dyn_coefficients, l2.tail, true),
+        &christoffel.coriolis,
     )?;
     lap("C program");
-    let forward = newton_euler::forward_program(&st, dyn_coefficients, l2.tail);
+    let forward = newton_euler::forward_program(setup, dyn_coefficients, l2.tail);
     lap("M and C q̇ + g program");
-    let nonlinear_effects = match ne_nle {
+    let nonlinear_effects = match ne.nonlinear_effects {
         Some(p) => p,
         None => {
-            let sums: Vec<Poly> = cvec.iter().zip(&gravity).map(|(c, g)| c + g).collect();
-            optimize::program(&l2, &sums)?
+            let sums: Vec<Poly> = cvec.iter().zip(&in_a.gravity).map(|(c, g)| c + g).collect();
+            optimize::program(l2, &sums)?
         }
     };
     // The joint program only where it saves operations over the two apart.
@@ -499,34 +629,124 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         coriolis: coriolis_program,
         // The Newton–Euler C q̇ is always far smaller (Stanford: 523 against 2096
         // operations); the expanded one is built only when Newton–Euler does not apply.
-        coriolis_vector: match ne_c {
+        coriolis_vector: match ne.coriolis_vector {
             Some(p) => p,
-            None => optimize::program(&l2, &cvec)?,
+            None => optimize::program(l2, cvec)?,
         },
-        gravity: smaller(optimize::program(&l2, &gravity)?, ne_g),
+        gravity: smaller(optimize::program(l2, &in_a.gravity)?, ne.gravity),
         nonlinear_effects,
         inverse_dynamics,
         inverse_dynamics_direct,
-        regressor: newton_euler::regressor_program(&st, dyn_coefficients, kk),
+        regressor: newton_euler::regressor_program(setup, dyn_coefficients, coefficients.len()),
         forward,
     };
     lap("c, g programs");
-    Ok(Derivation {
-        spec: spec.clone(),
-        kinds: l.kinds.clone(),
-        params: spec.parameters(),
-        tail: st.tail.clone(),
-        coefficients,
-        mass: all(&mass)?,
-        coriolis: all(&coriolis)?,
-        coriolis_vector: all(&cvec)?,
-        gravity: all(&gravity)?,
-        friction: all(&friction)?,
-        tau: all(&tau)?,
-        kinetic: plain(&kinetic)?,
-        potential: plain(&potential)?,
-        k_dynamics,
-        seconds: start.elapsed().as_secs_f64(),
-        programs,
+    Ok(programs)
+}
+
+/// τ, c = C q̇, g and c + g as customised Newton–Euler programs; `None` where that
+/// form does not apply.
+struct NewtonEulerTerms {
+    tau: Option<optimize::Program>,
+    coriolis_vector: Option<optimize::Program>,
+    gravity: Option<optimize::Program>,
+    nonlinear_effects: Option<optimize::Program>,
+}
+
+/// The recursive Newton–Euler programs of τ, c, g and c + g (velocity, acceleration
+/// and gravity terms selected), in the dynamic coefficients.
+fn newton_euler_terms(
+    setup: &setup::Setup,
+    dyn_coefficients: &[Poly],
+    a_start: usize,
+) -> NewtonEulerTerms {
+    let ne = |velocity, acceleration, gravity| {
+        let terms = newton_euler::Terms {
+            velocity,
+            acceleration,
+            gravity,
+        };
+        newton_euler::program(setup, dyn_coefficients, a_start, terms)
+    };
+    NewtonEulerTerms {
+        tau: ne(true, true, true),
+        coriolis_vector: ne(true, false, false),
+        gravity: ne(false, false, true),
+        nonlinear_effects: ne(true, false, true),
+    }
+}
+
+/// The Newton–Euler program where it has fewer operations than the expanded one.
+fn smaller(expanded: optimize::Program, ne: Option<optimize::Program>) -> optimize::Program {
+    match ne {
+        Some(p) if p.size() < expanded.size() => p,
+        _ => expanded,
+    }
+}
+
+/// The Newton–Euler (or composite) program of a matrix, or the expanded one if smaller.
+///
+/// Symbolica's optimisation of an expanded matrix (M, C) is the slow part of the
+/// build for large arms, and it never won where the Newton–Euler (or composite)
+/// program is well under the expanded term count: optimised, the expanded C measured
+/// 0.8–1.7 operations per term over the robots here (Stanford: 4,518 for 2,839
+/// terms, against 1,500 for Newton–Euler; the 3R arm: 184 for 110 terms, against
+/// 216, where the expanded form wins). So it is skipped when the other needs under
+/// 0.6 operations per term (a choice of speed only: both programs are exact).
+fn ne_or_expanded(
+    l2: &Layout,
+    ne: Option<optimize::Program>,
+    expanded: &[Poly],
+) -> Result<optimize::Program, DeriveError> {
+    let terms: usize = expanded.iter().map(|p| p.nterms()).sum();
+    match ne {
+        Some(p) if 10 * p.size() < 6 * terms => Ok(p),
+        ne => Ok(smaller(optimize::program(l2, expanded)?, ne)),
+    }
+}
+
+/// Inverse dynamics without friction: the Newton–Euler τ (direct), else M's upper
+/// triangle, c and g expanded, for `emit` to assemble τ = M q̈ + c + g.
+fn inverse_dynamics_program(
+    l2: &Layout,
+    ne_tau: Option<optimize::Program>,
+    in_a: &LinearInA,
+    cvec: &[Poly],
+) -> Result<(optimize::Program, bool), DeriveError> {
+    let n = l2.n;
+    Ok(match ne_tau {
+        Some(p) => (p, true),
+        None => {
+            let mut parts = Vec::new();
+            for i in 0..n {
+                for j in i..n {
+                    parts.push(in_a.mass[i * n + j].clone());
+                }
+            }
+            parts.extend(cvec.iter().cloned());
+            parts.extend(in_a.gravity.iter().cloned());
+            (optimize::program(l2, &parts)?, false)
+        }
     })
+}
+
+/// M by composite rigid bodies, as ∂τ/∂q̈ or expanded, whichever is smallest
+/// (Stanford: 241 operations by composite bodies against 441).
+fn mass_matrix_program(
+    setup: &setup::Setup,
+    l2: &Layout,
+    dyn_coefficients: &[Poly],
+    mass: &[Poly],
+    lap: &dyn Fn(&str),
+) -> Result<optimize::Program, DeriveError> {
+    let composite = newton_euler::mass_program(setup, dyn_coefficients, l2.tail);
+    lap("M by composite rigid bodies");
+    let by_derivative = newton_euler::matrix_program(setup, dyn_coefficients, l2.tail, false);
+    let ne_mass = match (composite, by_derivative) {
+        (Some(x), Some(y)) => Some(smaller(x, Some(y))),
+        (x, y) => x.or(y),
+    };
+    let mass_program = ne_or_expanded(l2, ne_mass, mass)?;
+    lap("M program");
+    Ok(mass_program)
 }
