@@ -901,6 +901,11 @@ pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> O
     })
 }
 
+/// The forward pass of the recursive Newton–Euler algorithm, from the base outwards:
+/// per link its rotation ⁱ⁻¹R_i and offset, the angular velocity ω_i and acceleration
+/// ω̇_i and the linear acceleration v̇_i of its frame, and from them its force F_i and
+/// moment N_i + c_i × F_i (with the rotor's G² J_m q̈_i); only the velocity,
+/// acceleration and gravity terms `terms` selects.
 fn forward(
     ne: &mut Ne,
     joints: &[JointPolys],
@@ -908,163 +913,27 @@ fn forward(
     convention: Convention,
     terms: Terms,
 ) -> Vec<Link> {
-    let l = ne.l;
     let zero: GV = [G::new(), G::new(), G::new()];
-    let mut omega = zero.clone();
-    let mut omega_dot = zero.clone();
-    let mut acc = if terms.gravity {
-        // v̇_0 = −g₀.
-        let g: Vec<G> = gravity.iter().map(|p| ne.lift(&(&l.zero() - p))).collect();
-        [g[0].clone(), g[1].clone(), g[2].clone()]
-    } else {
-        zero.clone()
+    let mut motion = FrameMotion {
+        omega: zero.clone(),
+        omega_dot: zero,
+        acc: base_acceleration(ne, gravity, terms.gravity),
     };
     let mut links = Vec::with_capacity(joints.len());
     for (i, j) in joints.iter().enumerate() {
-        let ct = ne.lift(&j.cos_theta);
-        let st = ne.lift(&j.sin_theta);
-        let ca = ne.lift(&j.cos_alpha);
-        let sa = ne.lift(&j.sin_alpha);
-        let a = ne.lift(&j.a);
-        let d = ne.lift(&j.d);
-        let neg = |ne: &mut Ne, x: &G| ne.gsub(&G::new(), x);
-        let qd = if terms.velocity {
-            let v = ne.g.var(l.qd(i));
-            ne.scalar(v)
-        } else {
-            G::new()
-        };
-        let qdd = if terms.acceleration {
-            let v = ne.g.var(l.qdd(i));
-            ne.scalar(v)
-        } else {
-            G::new()
-        };
+        let dh = dh_parameters(ne, j);
+        let rates = joint_rates(ne, i, terms);
         let (r, offset) = match convention {
-            Convention::Standard => {
-                let stca = ne.gmul(&st, &ca);
-                let stsa = ne.gmul(&st, &sa);
-                let ctca = ne.gmul(&ct, &ca);
-                let ctsa = ne.gmul(&ct, &sa);
-                let r = [
-                    [ct.clone(), neg(ne, &stca), stsa],
-                    [st.clone(), ctca, neg(ne, &ctsa)],
-                    [G::new(), sa.clone(), ca.clone()],
-                ];
-                let dsa = ne.gmul(&d, &sa);
-                let dca = ne.gmul(&d, &ca);
-                (r, [a.clone(), dsa, dca])
-            }
-            Convention::Modified => {
-                let stca = ne.gmul(&st, &ca);
-                let ctca = ne.gmul(&ct, &ca);
-                let stsa = ne.gmul(&st, &sa);
-                let ctsa = ne.gmul(&ct, &sa);
-                let r = [
-                    [ct.clone(), neg(ne, &st), G::new()],
-                    [stca, ctca, neg(ne, &sa)],
-                    [stsa, ctsa, ca.clone()],
-                ];
-                let dsa = ne.gmul(&d, &sa);
-                let dca = ne.gmul(&d, &ca);
-                (r, [a.clone(), neg(ne, &dsa), dca])
-            }
+            Convention::Standard => standard_transform(ne, &dh),
+            Convention::Modified => modified_transform(ne, &dh),
         };
-        let z: GV = [G::new(), G::new(), ne.scalar(ONE)];
         let revolute = j.kind == JointKind::Revolute;
-        let (w, wd, vd) = match convention {
-            Convention::Standard => {
-                // ω_i = Rᵀ(ω + q̇ z), ω̇_i = Rᵀ(ω̇ + q̈ z + q̇ ω × z) (revolute).
-                let (w_in, wd_in) = if revolute {
-                    let qz = ne.scale(&qd, &z);
-                    let w_in = ne.vadd(&omega, &qz);
-                    let qddz = ne.scale(&qdd, &z);
-                    let wxz = ne.cross(&omega, &z);
-                    let qwxz = ne.scale(&qd, &wxz);
-                    let t = ne.vadd(&omega_dot, &qddz);
-                    (w_in, ne.vadd(&t, &qwxz))
-                } else {
-                    (omega.clone(), omega_dot.clone())
-                };
-                let w = ne.rot_t(&r, &w_in);
-                let wd = ne.rot_t(&r, &wd_in);
-                let acc_in = if revolute {
-                    acc.clone()
-                } else {
-                    let qddz = ne.scale(&qdd, &z);
-                    ne.vadd(&acc, &qddz)
-                };
-                let mut vd = ne.rot_t(&r, &acc_in);
-                let a1 = ne.cross(&wd, &offset);
-                let wr = ne.cross(&w, &offset);
-                let a2 = ne.cross(&w, &wr);
-                vd = ne.vadd(&vd, &a1);
-                vd = ne.vadd(&vd, &a2);
-                if !revolute {
-                    // 2 q̇ ω_i × Rᵀz.
-                    let rz: GV = [r[2][0].clone(), r[2][1].clone(), r[2][2].clone()];
-                    let wxz = ne.cross(&w, &rz);
-                    let two = ne.g.konst(Some(Ratio::int(2)));
-                    let two = ne.scalar(two);
-                    let tq = ne.gmul(&two, &qd);
-                    let c = ne.scale(&tq, &wxz);
-                    vd = ne.vadd(&vd, &c);
-                }
-                (w, wd, vd)
-            }
-            Convention::Modified => {
-                // v̇_i = Rᵀ(v̇ + ω̇ × p + ω × (ω × p)) [+ 2 ω_i × q̇ z + q̈ z].
-                let a1 = ne.cross(&omega_dot, &offset);
-                let wp = ne.cross(&omega, &offset);
-                let a2 = ne.cross(&omega, &wp);
-                let t = ne.vadd(&acc, &a1);
-                let t = ne.vadd(&t, &a2);
-                let mut vd = ne.rot_t(&r, &t);
-                let mut w = ne.rot_t(&r, &omega);
-                let mut wd = ne.rot_t(&r, &omega_dot);
-                if revolute {
-                    let qz = ne.scale(&qd, &z);
-                    let wxqz = ne.cross(&w, &qz);
-                    let qddz = ne.scale(&qdd, &z);
-                    wd = ne.vadd(&wd, &wxqz);
-                    wd = ne.vadd(&wd, &qddz);
-                    w = ne.vadd(&w, &qz);
-                } else {
-                    let qz = ne.scale(&qd, &z);
-                    let wxqz = ne.cross(&w, &qz);
-                    let two = ne.g.konst(Some(Ratio::int(2)));
-                    let two = ne.scalar(two);
-                    let c = ne.scale(&two, &wxqz);
-                    let qddz = ne.scale(&qdd, &z);
-                    vd = ne.vadd(&vd, &c);
-                    vd = ne.vadd(&vd, &qddz);
-                }
-                (w, wd, vd)
-            }
+        motion = match convention {
+            Convention::Standard => standard_motion(ne, &motion, &r, &offset, &rates, revolute),
+            Convention::Modified => modified_motion(ne, &motion, &r, &offset, &rates, revolute),
         };
-        // The link: F = m v̇_c, N + c × F about the frame's origin.
-        let com: GV = [ne.lift(&j.com[0]), ne.lift(&j.com[1]), ne.lift(&j.com[2])];
-        let inertia: [G; 6] = std::array::from_fn(|k| ne.lift(&j.inertia[k]));
-        let mass = ne.lift(&j.mass);
-        let t1 = ne.cross(&wd, &com);
-        let wc = ne.cross(&w, &com);
-        let t2 = ne.cross(&w, &wc);
-        let vc = ne.vadd(&vd, &t1);
-        let vc = ne.vadd(&vc, &t2);
-        let force = ne.scale(&mass, &vc);
-        let iwd = ne.inertia_mul(&inertia, &wd);
-        let iw = ne.inertia_mul(&inertia, &w);
-        let wiw = ne.cross(&w, &iw);
-        let cf = ne.cross(&com, &force);
-        let moment = ne.vadd(&iwd, &wiw);
-        let moment = ne.vadd(&moment, &cf);
-        let rotor = match &j.rotor {
-            Some(p) => {
-                let jr = ne.lift(p);
-                ne.gmul(&jr, &qdd)
-            }
-            None => G::new(),
-        };
+        let (force, moment) = link_wrench(ne, j, &motion);
+        let rotor = rotor_torque(ne, j, &rates.qdd);
         links.push(Link {
             kind: j.kind,
             r,
@@ -1073,11 +942,295 @@ fn forward(
             moment,
             rotor,
         });
-        omega = w;
-        omega_dot = wd;
-        acc = vd;
     }
     links
+}
+
+/// The motion of a link frame in its own coordinates: ω, ω̇ and v̇ of its origin.
+struct FrameMotion {
+    /// ω_i.
+    omega: GV,
+    /// ω̇_i.
+    omega_dot: GV,
+    /// v̇_i (with −g₀ where gravity is selected).
+    acc: GV,
+}
+
+/// v̇_0 = −g₀ where gravity is selected (gravity as an upward acceleration of the
+/// base), else zero.
+fn base_acceleration(ne: &mut Ne, gravity: &[Poly; 3], selected: bool) -> GV {
+    if selected {
+        // v̇_0 = −g₀.
+        let l = ne.l;
+        let g: Vec<G> = gravity.iter().map(|p| ne.lift(&(&l.zero() - p))).collect();
+        [g[0].clone(), g[1].clone(), g[2].clone()]
+    } else {
+        [G::new(), G::new(), G::new()]
+    }
+}
+
+/// A joint's DH parameters as graded values.
+struct DhTerms {
+    /// cos θ_i (in s_i, c_i for a revolute joint).
+    cos_theta: G,
+    /// sin θ_i.
+    sin_theta: G,
+    /// cos α_i.
+    cos_alpha: G,
+    /// sin α_i.
+    sin_alpha: G,
+    /// a_i.
+    a: G,
+    /// d_i (with q_i for a prismatic joint).
+    d: G,
+}
+
+/// Joint `j`'s θ, α, a and d as graded values.
+fn dh_parameters(ne: &mut Ne, j: &JointPolys) -> DhTerms {
+    DhTerms {
+        cos_theta: ne.lift(&j.cos_theta),
+        sin_theta: ne.lift(&j.sin_theta),
+        cos_alpha: ne.lift(&j.cos_alpha),
+        sin_alpha: ne.lift(&j.sin_alpha),
+        a: ne.lift(&j.a),
+        d: ne.lift(&j.d),
+    }
+}
+
+/// q̇_i and q̈_i of one joint, each zero unless its terms are selected.
+struct JointRates {
+    /// q̇_i.
+    qd: G,
+    /// q̈_i.
+    qdd: G,
+}
+
+/// Joint `i`'s q̇ and q̈ where `terms` selects velocity and acceleration terms.
+fn joint_rates(ne: &mut Ne, i: usize, terms: Terms) -> JointRates {
+    let l = ne.l;
+    let qd = if terms.velocity {
+        let v = ne.g.var(l.qd(i));
+        ne.scalar(v)
+    } else {
+        G::new()
+    };
+    let qdd = if terms.acceleration {
+        let v = ne.g.var(l.qdd(i));
+        ne.scalar(v)
+    } else {
+        G::new()
+    };
+    JointRates { qd, qdd }
+}
+
+/// −x.
+fn negated(ne: &mut Ne, x: &G) -> G {
+    ne.gsub(&G::new(), x)
+}
+
+/// Standard DH: ⁱ⁻¹R_i = Rot_z(θ) Rot_x(α) and r_i = (a_i, d_i sin α_i, d_i cos α_i),
+/// the origin of frame i from that of i − 1, in frame i.
+fn standard_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
+    let DhTerms {
+        cos_theta: ct,
+        sin_theta: st,
+        cos_alpha: ca,
+        sin_alpha: sa,
+        a,
+        d,
+    } = dh;
+    let stca = ne.gmul(st, ca);
+    let stsa = ne.gmul(st, sa);
+    let ctca = ne.gmul(ct, ca);
+    let ctsa = ne.gmul(ct, sa);
+    let r = [
+        [ct.clone(), negated(ne, &stca), stsa],
+        [st.clone(), ctca, negated(ne, &ctsa)],
+        [G::new(), sa.clone(), ca.clone()],
+    ];
+    let dsa = ne.gmul(d, sa);
+    let dca = ne.gmul(d, ca);
+    (r, [a.clone(), dsa, dca])
+}
+
+/// Modified DH: ⁱ⁻¹R_i = Rot_x(α) Rot_z(θ) and ⁱ⁻¹p_i = (a_i, −d_i sin α_i,
+/// d_i cos α_i) in frame i − 1.
+fn modified_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
+    let DhTerms {
+        cos_theta: ct,
+        sin_theta: st,
+        cos_alpha: ca,
+        sin_alpha: sa,
+        a,
+        d,
+    } = dh;
+    let stca = ne.gmul(st, ca);
+    let ctca = ne.gmul(ct, ca);
+    let stsa = ne.gmul(st, sa);
+    let ctsa = ne.gmul(ct, sa);
+    let r = [
+        [ct.clone(), negated(ne, st), G::new()],
+        [stca, ctca, negated(ne, sa)],
+        [stsa, ctsa, ca.clone()],
+    ];
+    let dsa = ne.gmul(d, sa);
+    let dca = ne.gmul(d, ca);
+    (r, [a.clone(), negated(ne, &dsa), dca])
+}
+
+/// The unit joint axis z = (0, 0, 1).
+fn unit_z(ne: &Ne) -> GV {
+    [G::new(), G::new(), ne.scalar(ONE)]
+}
+
+/// Standard DH, the motion of frame i from that of frame i − 1 (joint axis z_{i−1}):
+/// ω_i = Rᵀ(ω + q̇ z), ω̇_i = Rᵀ(ω̇ + q̈ z + q̇ ω × z) for a revolute joint, and
+/// v̇_i = Rᵀ(v̇ [+ q̈ z]) + ω̇_i × r_i + ω_i × (ω_i × r_i) [+ 2 q̇ ω_i × Rᵀz].
+fn standard_motion(
+    ne: &mut Ne,
+    parent: &FrameMotion,
+    r: &[[G; 3]; 3],
+    offset: &GV,
+    rates: &JointRates,
+    revolute: bool,
+) -> FrameMotion {
+    let FrameMotion {
+        omega,
+        omega_dot,
+        acc,
+    } = parent;
+    let JointRates { qd, qdd } = rates;
+    let z = unit_z(ne);
+    // ω_i = Rᵀ(ω + q̇ z), ω̇_i = Rᵀ(ω̇ + q̈ z + q̇ ω × z) (revolute).
+    let (w_in, wd_in) = if revolute {
+        let qz = ne.scale(qd, &z);
+        let w_in = ne.vadd(omega, &qz);
+        let qddz = ne.scale(qdd, &z);
+        let wxz = ne.cross(omega, &z);
+        let qwxz = ne.scale(qd, &wxz);
+        let t = ne.vadd(omega_dot, &qddz);
+        (w_in, ne.vadd(&t, &qwxz))
+    } else {
+        (omega.clone(), omega_dot.clone())
+    };
+    let w = ne.rot_t(r, &w_in);
+    let wd = ne.rot_t(r, &wd_in);
+    let acc_in = if revolute {
+        acc.clone()
+    } else {
+        let qddz = ne.scale(qdd, &z);
+        ne.vadd(acc, &qddz)
+    };
+    let mut vd = ne.rot_t(r, &acc_in);
+    let a1 = ne.cross(&wd, offset);
+    let wr = ne.cross(&w, offset);
+    let a2 = ne.cross(&w, &wr);
+    vd = ne.vadd(&vd, &a1);
+    vd = ne.vadd(&vd, &a2);
+    if !revolute {
+        // 2 q̇ ω_i × Rᵀz.
+        let rz: GV = [r[2][0].clone(), r[2][1].clone(), r[2][2].clone()];
+        let wxz = ne.cross(&w, &rz);
+        let two = ne.g.konst(Some(Ratio::int(2)));
+        let two = ne.scalar(two);
+        let tq = ne.gmul(&two, qd);
+        let c = ne.scale(&tq, &wxz);
+        vd = ne.vadd(&vd, &c);
+    }
+    FrameMotion {
+        omega: w,
+        omega_dot: wd,
+        acc: vd,
+    }
+}
+
+/// Modified DH, the motion of frame i from that of frame i − 1 (joint axis z_i):
+/// ω_i = Rᵀω [+ q̇ z], ω̇_i = Rᵀω̇ [+ Rᵀω × q̇ z + q̈ z] for a revolute joint, and
+/// v̇_i = Rᵀ(v̇ + ω̇ × p + ω × (ω × p)) [+ 2 ω_i × q̇ z + q̈ z] for a prismatic one.
+fn modified_motion(
+    ne: &mut Ne,
+    parent: &FrameMotion,
+    r: &[[G; 3]; 3],
+    offset: &GV,
+    rates: &JointRates,
+    revolute: bool,
+) -> FrameMotion {
+    let FrameMotion {
+        omega,
+        omega_dot,
+        acc,
+    } = parent;
+    let JointRates { qd, qdd } = rates;
+    let z = unit_z(ne);
+    // v̇_i = Rᵀ(v̇ + ω̇ × p + ω × (ω × p)) [+ 2 ω_i × q̇ z + q̈ z].
+    let a1 = ne.cross(omega_dot, offset);
+    let wp = ne.cross(omega, offset);
+    let a2 = ne.cross(omega, &wp);
+    let t = ne.vadd(acc, &a1);
+    let t = ne.vadd(&t, &a2);
+    let mut vd = ne.rot_t(r, &t);
+    let mut w = ne.rot_t(r, omega);
+    let mut wd = ne.rot_t(r, omega_dot);
+    if revolute {
+        let qz = ne.scale(qd, &z);
+        let wxqz = ne.cross(&w, &qz);
+        let qddz = ne.scale(qdd, &z);
+        wd = ne.vadd(&wd, &wxqz);
+        wd = ne.vadd(&wd, &qddz);
+        w = ne.vadd(&w, &qz);
+    } else {
+        let qz = ne.scale(qd, &z);
+        let wxqz = ne.cross(&w, &qz);
+        let two = ne.g.konst(Some(Ratio::int(2)));
+        let two = ne.scalar(two);
+        let c = ne.scale(&two, &wxqz);
+        let qddz = ne.scale(qdd, &z);
+        vd = ne.vadd(&vd, &c);
+        vd = ne.vadd(&vd, &qddz);
+    }
+    FrameMotion {
+        omega: w,
+        omega_dot: wd,
+        acc: vd,
+    }
+}
+
+/// The link's force F = m v̇_c, v̇_c = v̇ + ω̇ × c + ω × (ω × c), and its moment about
+/// the frame's origin, N + c × F with Euler's N = I_c ω̇ + ω × I_c ω.
+fn link_wrench(ne: &mut Ne, j: &JointPolys, motion: &FrameMotion) -> (GV, GV) {
+    let FrameMotion {
+        omega: w,
+        omega_dot: wd,
+        acc: vd,
+    } = motion;
+    // The link: F = m v̇_c, N + c × F about the frame's origin.
+    let com: GV = [ne.lift(&j.com[0]), ne.lift(&j.com[1]), ne.lift(&j.com[2])];
+    let inertia: [G; 6] = std::array::from_fn(|k| ne.lift(&j.inertia[k]));
+    let mass = ne.lift(&j.mass);
+    let t1 = ne.cross(wd, &com);
+    let wc = ne.cross(w, &com);
+    let t2 = ne.cross(w, &wc);
+    let vc = ne.vadd(vd, &t1);
+    let vc = ne.vadd(&vc, &t2);
+    let force = ne.scale(&mass, &vc);
+    let iwd = ne.inertia_mul(&inertia, wd);
+    let iw = ne.inertia_mul(&inertia, w);
+    let wiw = ne.cross(w, &iw);
+    let cf = ne.cross(&com, &force);
+    let moment = ne.vadd(&iwd, &wiw);
+    let moment = ne.vadd(&moment, &cf);
+    (force, moment)
+}
+
+/// The rotor's torque G² J_m q̈_i, where modelled.
+fn rotor_torque(ne: &mut Ne, j: &JointPolys, qdd: &G) -> G {
+    match &j.rotor {
+        Some(p) => {
+            let jr = ne.lift(p);
+            ne.gmul(&jr, qdd)
+        }
+        None => G::new(),
+    }
 }
 
 /// Pivot monomials and L on them: Gauss–Jordan on the rows a_k = Σ_ν A_kν ν, choosing
