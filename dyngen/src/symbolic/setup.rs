@@ -138,6 +138,30 @@ fn contains_pi(e: &Expr) -> bool {
 /// Builds stage 1 from the spec.
 pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
     let kinds: Vec<JointKind> = spec.joints.iter().map(|j| j.kind).collect();
+    let b = register_tail(spec);
+    let names: Vec<String> = b.tail.iter().map(tail_var_name).collect();
+    let layout = Layout::new(&kinds, &names, &b.pairs, "s1");
+    let tail = b.tail;
+    let joints = spec
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| lower_joint(&layout, &tail, i, j))
+        .collect::<Result<Vec<_>, _>>()?;
+    let gravity = base_gravity(&layout, &tail, spec)?;
+    Ok(Setup {
+        layout,
+        tail,
+        joints,
+        gravity,
+        convention: spec.convention,
+    })
+}
+
+/// The tail variables, in order: the parameters in the spec's order, then what the
+/// joints, gravity and the base need besides (π, and the (sin, cos) pair of every
+/// angle that is not a multiple of π/2).
+fn register_tail(spec: &RobotSpec) -> Builder {
     let mut b = Builder {
         tail: Vec::new(),
         pairs: Vec::new(),
@@ -175,73 +199,91 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
             Elementary::Trans(_) => {}
         }
     }
+    b
+}
 
-    let names: Vec<String> = b
-        .tail
-        .iter()
-        .map(|t| match t {
-            TailVar::Param(p) => p.clone(),
-            TailVar::Sin(e) => format!("sin({e})"),
-            TailVar::Cos(e) => format!("cos({e})"),
-            TailVar::Pi => "pi".into(),
-        })
-        .collect();
-    let layout = Layout::new(&kinds, &names, &b.pairs, "s1");
-    let tail = b.tail;
-
-    let lower = |e: &Expr| lower(&layout, &tail, e);
-    let mut joints = Vec::new();
-    for (i, j) in spec.joints.iter().enumerate() {
-        // The same (cos, sin) the base rotation uses.
-        let trig =
-            |e: &Expr| -> Result<(Poly, Poly), DeriveError> { Ok(trig_of(&layout, &tail, e)) };
-        let (cos_theta, sin_theta, d) = match j.kind {
-            JointKind::Revolute => {
-                // θ = q + offset: cos θ = c·cos o − s·sin o, sin θ = s·cos o + c·sin o.
-                let (co, so) = trig(&j.theta)?;
-                let (c, s) = (layout.var(layout.c(i)), layout.var(layout.s(i)));
-                (
-                    &(&c * &co) - &(&s * &so),
-                    &(&s * &co) + &(&c * &so),
-                    lower(&j.d)?,
-                )
-            }
-            JointKind::Prismatic => {
-                let (c, s) = trig(&j.theta)?;
-                (c, s, &layout.var(layout.q(i)) + &lower(&j.d)?)
-            }
-        };
-        let (cos_alpha, sin_alpha) = trig(&j.alpha)?;
-        let opt = |e: &Option<Expr>| e.as_ref().map(&lower).transpose();
-        joints.push(JointPolys {
-            kind: j.kind,
-            cos_theta,
-            sin_theta,
-            d,
-            a: lower(&j.a)?,
-            cos_alpha,
-            sin_alpha,
-            mass: lower(&j.mass)?,
-            com: [lower(&j.com[0])?, lower(&j.com[1])?, lower(&j.com[2])?],
-            inertia: [
-                lower(&j.inertia[0])?,
-                lower(&j.inertia[1])?,
-                lower(&j.inertia[2])?,
-                lower(&j.inertia[3])?,
-                lower(&j.inertia[4])?,
-                lower(&j.inertia[5])?,
-            ],
-            viscous: opt(&j.viscous)?,
-            coulomb: opt(&j.coulomb)?,
-            rotor: opt(&j.rotor)?,
-        });
+/// The ring's display name of a tail variable: the parameter, `sin(…)`, `cos(…)`, `pi`.
+fn tail_var_name(t: &TailVar) -> String {
+    match t {
+        TailVar::Param(p) => p.clone(),
+        TailVar::Sin(e) => format!("sin({e})"),
+        TailVar::Cos(e) => format!("cos({e})"),
+        TailVar::Pi => "pi".into(),
     }
+}
+
+/// Joint `i`'s slots as polynomials: θ_i = q_i + offset (revolute) or d_i + q_i
+/// (prismatic), α_i, a_i, and its inertial and friction values.
+fn lower_joint(
+    layout: &Layout,
+    tail: &[TailVar],
+    i: usize,
+    j: &super::spec::JointSpec,
+) -> Result<JointPolys, DeriveError> {
+    let lower = |e: &Expr| lower(layout, tail, e);
+    // The same (cos, sin) the base rotation uses.
+    let trig = |e: &Expr| trig_of(layout, tail, e);
+    let (cos_theta, sin_theta, d) = match j.kind {
+        JointKind::Revolute => {
+            // θ = q + offset: cos θ = c·cos o − s·sin o, sin θ = s·cos o + c·sin o.
+            let (co, so) = trig(&j.theta);
+            let (c, s) = (layout.var(layout.c(i)), layout.var(layout.s(i)));
+            (
+                &(&c * &co) - &(&s * &so),
+                &(&s * &co) + &(&c * &so),
+                lower(&j.d)?,
+            )
+        }
+        JointKind::Prismatic => {
+            let (c, s) = trig(&j.theta);
+            (c, s, &layout.var(layout.q(i)) + &lower(&j.d)?)
+        }
+    };
+    let (cos_alpha, sin_alpha) = trig(&j.alpha);
+    let opt = |e: &Option<Expr>| e.as_ref().map(&lower).transpose();
+    Ok(JointPolys {
+        kind: j.kind,
+        cos_theta,
+        sin_theta,
+        d,
+        a: lower(&j.a)?,
+        cos_alpha,
+        sin_alpha,
+        mass: lower(&j.mass)?,
+        com: [lower(&j.com[0])?, lower(&j.com[1])?, lower(&j.com[2])?],
+        inertia: [
+            lower(&j.inertia[0])?,
+            lower(&j.inertia[1])?,
+            lower(&j.inertia[2])?,
+            lower(&j.inertia[3])?,
+            lower(&j.inertia[4])?,
+            lower(&j.inertia[5])?,
+        ],
+        viscous: opt(&j.viscous)?,
+        coulomb: opt(&j.coulomb)?,
+        rotor: opt(&j.rotor)?,
+    })
+}
+
+/// g₀ in frame {0}: R_baseᵀ g₀(world), through the base's rotations.
+fn base_gravity(layout: &Layout, tail: &[TailVar], spec: &RobotSpec) -> Result<V3, DeriveError> {
     let world = [
-        lower(&spec.gravity[0])?,
-        lower(&spec.gravity[1])?,
-        lower(&spec.gravity[2])?,
+        lower(layout, tail, &spec.gravity[0])?,
+        lower(layout, tail, &spec.gravity[1])?,
+        lower(layout, tail, &spec.gravity[2])?,
     ];
-    // R_base = Π of the base's rotations (translations do not turn gravity).
+    let r = base_rotation(layout, tail, &spec.base);
+    // g in frame {0} = R_baseᵀ g(world).
+    let col = |k: usize| {
+        layout.reduce(
+            &(&(&(&r[0][k] * &world[0]) + &(&r[1][k] * &world[1])) + &(&r[2][k] * &world[2])),
+        )
+    };
+    Ok([col(0), col(1), col(2)])
+}
+
+/// R_base = Π of the base's rotations (translations do not turn gravity).
+fn base_rotation(layout: &Layout, tail: &[TailVar], base: &[Elementary]) -> [[Poly; 3]; 3] {
     let one = layout.one();
     let zero = layout.zero();
     let mut r: [[Poly; 3]; 3] = [
@@ -249,32 +291,15 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
         [zero.clone(), one.clone(), zero.clone()],
         [zero.clone(), zero.clone(), one.clone()],
     ];
-    for t in &spec.base {
+    for t in base {
         let (axis, e) = match t {
             Elementary::RotX(e) => (0, e),
             Elementary::RotY(e) => (1, e),
             Elementary::RotZ(e) => (2, e),
             Elementary::Trans(_) => continue,
         };
-        let (c, s) = trig_of(&layout, &tail, e);
-        let ns = &zero - &s;
-        let e3: [[Poly; 3]; 3] = match axis {
-            0 => [
-                [one.clone(), zero.clone(), zero.clone()],
-                [zero.clone(), c.clone(), ns],
-                [zero.clone(), s, c],
-            ],
-            1 => [
-                [c.clone(), zero.clone(), s],
-                [zero.clone(), one.clone(), zero.clone()],
-                [ns, zero.clone(), c],
-            ],
-            _ => [
-                [c.clone(), ns, zero.clone()],
-                [s, c, zero.clone()],
-                [zero.clone(), zero.clone(), one.clone()],
-            ],
-        };
+        let (c, s) = trig_of(layout, tail, e);
+        let e3 = elementary_rotation(layout, axis, c, s);
         let prod = |i: usize, k: usize| {
             &(&(&r[i][0] * &e3[0][k]) + &(&r[i][1] * &e3[1][k])) + &(&r[i][2] * &e3[2][k])
         };
@@ -284,20 +309,31 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
             [prod(2, 0), prod(2, 1), prod(2, 2)],
         ];
     }
-    // g in frame {0} = R_baseᵀ g(world).
-    let col = |k: usize| {
-        layout.reduce(
-            &(&(&(&r[0][k] * &world[0]) + &(&r[1][k] * &world[1])) + &(&r[2][k] * &world[2])),
-        )
-    };
-    let gravity = [col(0), col(1), col(2)];
-    Ok(Setup {
-        layout,
-        tail,
-        joints,
-        gravity,
-        convention: spec.convention,
-    })
+    r
+}
+
+/// Rot_x, Rot_y or Rot_z (axis 0, 1, 2) of the angle with cosine `c` and sine `s`.
+fn elementary_rotation(layout: &Layout, axis: usize, c: Poly, s: Poly) -> [[Poly; 3]; 3] {
+    let one = layout.one();
+    let zero = layout.zero();
+    let ns = &zero - &s;
+    match axis {
+        0 => [
+            [one.clone(), zero.clone(), zero.clone()],
+            [zero.clone(), c.clone(), ns],
+            [zero.clone(), s, c],
+        ],
+        1 => [
+            [c.clone(), zero.clone(), s],
+            [zero.clone(), one.clone(), zero.clone()],
+            [ns, zero.clone(), c],
+        ],
+        _ => [
+            [c.clone(), ns, zero.clone()],
+            [s, c, zero.clone()],
+            [zero.clone(), zero.clone(), one.clone()],
+        ],
+    }
 }
 
 /// (cos, sin) of a constant angle: exact for multiples of π/2, else tail variables.
