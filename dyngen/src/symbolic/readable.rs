@@ -126,56 +126,72 @@ fn cosine_reduced(
 /// nonzero entry is positive (and the zero vector) are built:
 /// cos(n·q) gets 2 Re/D, sin(n·q) gets −2 Im/D.
 fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(Factor, Ratio)>> {
-    type Gauss = (i128, i128);
-    fn mul((a, b): Gauss, (c, d): Gauss) -> Option<Gauss> {
-        let re = a.checked_mul(c)?.checked_sub(b.checked_mul(d)?)?;
-        let im = a.checked_mul(d)?.checked_add(b.checked_mul(c)?)?;
-        Some((re, im))
-    }
-    // One joint's table: (frequency k, g_k) for s^a c^b, k from −(a+b) up.
-    fn table(a: u16, b: u16) -> Option<Vec<(i32, Gauss)>> {
-        let d = usize::from(a) + usize::from(b);
-        // g over k + d, k = −d..=d.
-        let mut g: Vec<Gauss> = vec![(0, 0); 2 * d + 1];
-        g[d] = (1, 0);
-        for step in 0..d {
-            // Multiply by (−i e^{ix} + i e^{−ix}) for a sine, (e^{ix} + e^{−ix}) else.
-            let (up, down): (Gauss, Gauss) = if step < usize::from(a) {
-                ((0, -1), (0, 1))
-            } else {
-                ((1, 0), (1, 0))
-            };
-            let mut next = vec![(0i128, 0i128); 2 * d + 1];
-            for (k, v) in g.iter().enumerate() {
-                if *v == (0, 0) {
-                    continue;
-                }
-                for (to, w) in [(k + 1, up), (k.wrapping_sub(1), down)] {
-                    let t = mul(*v, w)?;
-                    let slot = next.get_mut(to)?;
-                    *slot = (slot.0.checked_add(t.0)?, slot.1.checked_add(t.1)?);
-                }
+    let (monomials, den) = by_joint(n, poly)?;
+    let total = exponential_sums(n, &monomials, den)?;
+    let mut out = cos_sin_terms(total, den)?;
+    // A fixed order (the map's is not).
+    out.sort_by(|x, y| x.0.cmp(&y.0));
+    Some(out)
+}
+
+/// A Gaussian integer re + i·im.
+type Gauss = (i128, i128);
+
+/// The product of two Gaussian integers; `None` on overflow.
+fn gauss_mul((a, b): Gauss, (c, d): Gauss) -> Option<Gauss> {
+    let re = a.checked_mul(c)?.checked_sub(b.checked_mul(d)?)?;
+    let im = a.checked_mul(d)?.checked_add(b.checked_mul(c)?)?;
+    Some((re, im))
+}
+
+/// One joint's product-to-sum table: (frequency k, g_k) for s^a c^b, k from −(a+b) up.
+fn product_to_sum_table(a: u16, b: u16) -> Option<Vec<(i32, Gauss)>> {
+    let d = usize::from(a) + usize::from(b);
+    // g over k + d, k = −d..=d.
+    let mut g: Vec<Gauss> = vec![(0, 0); 2 * d + 1];
+    g[d] = (1, 0);
+    for step in 0..d {
+        // Multiply by (−i e^{ix} + i e^{−ix}) for a sine, (e^{ix} + e^{−ix}) else.
+        let (up, down): (Gauss, Gauss) = if step < usize::from(a) {
+            ((0, -1), (0, 1))
+        } else {
+            ((1, 0), (1, 0))
+        };
+        let mut next = vec![(0i128, 0i128); 2 * d + 1];
+        for (k, v) in g.iter().enumerate() {
+            if *v == (0, 0) {
+                continue;
             }
-            g = next;
+            for (to, w) in [(k + 1, up), (k.wrapping_sub(1), down)] {
+                let t = gauss_mul(*v, w)?;
+                let slot = next.get_mut(to)?;
+                *slot = (slot.0.checked_add(t.0)?, slot.1.checked_add(t.1)?);
+            }
         }
-        Some(
-            g.into_iter()
-                .enumerate()
-                .filter(|(_, v)| *v != (0, 0))
-                .map(|(k, v)| (k as i32 - d as i32, v))
-                .collect(),
-        )
+        g = next;
     }
+    Some(
+        g.into_iter()
+            .enumerate()
+            .filter(|(_, v)| *v != (0, 0))
+            .map(|(k, v)| (k as i32 - d as i32, v))
+            .collect(),
+    )
+}
+
+/// A monomial as (joint, power of its sine, power of its cosine) per joint, its
+/// denominator (the coefficient's times 2^degree) and its coefficient.
+type Monomial = (Vec<(usize, u16, u16)>, i128, Ratio);
+
+/// Each monomial of `poly` joint by joint ([`Monomial`]), and the common denominator
+/// D of all of them; `None` on overflow.
+fn by_joint(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<(Vec<Monomial>, i128)> {
     let gcd = |mut x: i128, mut y: i128| {
         while y != 0 {
             (x, y) = (y, x % y);
         }
         x.abs()
     };
-    // Each monomial as (joint, power of its sine, power of its cosine) per joint, its
-    // denominator (the coefficient's times 2^degree) and its coefficient; the common
-    // denominator of all of them.
-    type Monomial = (Vec<(usize, u16, u16)>, i128, Ratio);
     let mut monomials: Vec<Monomial> = Vec::with_capacity(poly.len());
     let mut den: i128 = 1;
     for (mono, coeff) in poly {
@@ -204,6 +220,17 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         den = den.checked_mul(d / gcd(den, d))?;
         monomials.push((joints, d, *coeff));
     }
+    Some((monomials, den))
+}
+
+/// D times the polynomial as Σ_n g_n e^{i n·q}: the Gaussian integer g_n for every
+/// frequency vector n whose first nonzero entry is positive, and for n = 0; `None` on
+/// overflow.
+fn exponential_sums(
+    n: usize,
+    monomials: &[Monomial],
+    den: i128,
+) -> Option<std::collections::HashMap<Box<[i32]>, Gauss>> {
     let mut tables: BTreeMap<(u16, u16), Vec<(i32, Gauss)>> = BTreeMap::new();
     let mut total: std::collections::HashMap<Box<[i32]>, Gauss> = std::collections::HashMap::new();
     // The expansion of one monomial: flat frequency vectors (stride n) and values;
@@ -212,7 +239,7 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         (Vec::<i32>::new(), Vec::<Gauss>::new(), Vec::<bool>::new());
     let (mut nkeys, mut nvals, mut nopen) =
         (Vec::<i32>::new(), Vec::<Gauss>::new(), Vec::<bool>::new());
-    for (joints, d, coeff) in &monomials {
+    for (joints, d, coeff) in monomials {
         let scale = den / d;
         keys.clear();
         keys.resize(n, 0);
@@ -223,7 +250,9 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
         for &(j, a, b) in joints {
             let t = match tables.entry((a, b)) {
                 std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
-                std::collections::btree_map::Entry::Vacant(e) => e.insert(table(a, b)?),
+                std::collections::btree_map::Entry::Vacant(e) => {
+                    e.insert(product_to_sum_table(a, b)?)
+                }
             };
             nkeys.clear();
             nvals.clear();
@@ -237,7 +266,7 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
                     nkeys.extend_from_slice(&keys[e * n..(e + 1) * n]);
                     let last = nkeys.len() - n;
                     nkeys[last + j] = k;
-                    nvals.push(mul(*v, g)?);
+                    nvals.push(gauss_mul(*v, g)?);
                     nopen.push(open[e] && k == 0);
                 }
             }
@@ -255,6 +284,15 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
             }
         }
     }
+    Some(total)
+}
+
+/// The real form of the sums: 1 for n = 0 (Re/D), cos(n·q) with 2 Re/D and sin(n·q)
+/// with −2 Im/D, zero terms left out, in no fixed order; `None` on overflow.
+fn cos_sin_terms(
+    total: std::collections::HashMap<Box<[i32]>, Gauss>,
+    den: i128,
+) -> Option<Vec<(Factor, Ratio)>> {
     let mut out = Vec::new();
     for (f, (re, im)) in total {
         if f.iter().all(|x| *x == 0) {
@@ -278,8 +316,6 @@ fn harmonic(n: usize, poly: &BTreeMap<Vec<(usize, u16)>, Ratio>) -> Option<Vec<(
             ));
         }
     }
-    // A fixed order (the map's is not).
-    out.sort_by(|x, y| x.0.cmp(&y.0));
     Some(out)
 }
 
@@ -316,9 +352,51 @@ fn rest_key(r: &Rest) -> (std::cmp::Reverse<u32>, Rest) {
 /// The readable form of an entry that is linear in the coefficients.
 pub fn readable(d: &Derivation, p: &PolyData) -> Readable {
     let n = d.n();
-    let a_start = d.a_start();
-    // (a_k, rest) → trigonometric polynomial.
-    type TrigPoly = BTreeMap<Vec<(usize, u16)>, Ratio>;
+    let by_group = by_coefficient(n, d.a_start(), p);
+    let collected = collect_by_factor(n, &by_group);
+    let mut groups = Vec::new();
+    // a_k in increasing k; terms without a coefficient last.
+    let mut keys: Vec<Option<usize>> = collected.keys().copied().collect();
+    keys.sort_by_key(|k| k.unwrap_or(usize::MAX));
+    for key in keys {
+        let mut parts: Vec<(Factor, Vec<(Ratio, Rest)>)> = collected[&key]
+            .iter()
+            .map(|(f, rs)| {
+                let mut terms: Vec<(Ratio, Rest)> = rs
+                    .iter()
+                    .filter(|(_, c)| **c != Ratio::ZERO)
+                    .map(|(r, c)| (*c, r.clone()))
+                    .collect();
+                terms.sort_by_key(|(_, r)| rest_key(r));
+                (f.clone(), terms)
+            })
+            .filter(|(_, t)| !t.is_empty())
+            .collect();
+        parts.sort_by_key(|(f, _)| factor_key(f));
+        if parts.is_empty() {
+            continue;
+        }
+        let common = common_positions(n, &mut parts);
+        groups.push(Group {
+            coefficient: key,
+            common,
+            parts,
+        });
+    }
+    Readable { groups }
+}
+
+/// A trigonometric polynomial: monomial in s_i, c_i → coefficient.
+type TrigPoly = BTreeMap<Vec<(usize, u16)>, Ratio>;
+
+/// The terms of `p` grouped by their a_k (`None`: no single a_k to the first power)
+/// and their monomial in the other non-trigonometric variables, as (a_k, rest) →
+/// trigonometric polynomial.
+fn by_coefficient(
+    n: usize,
+    a_start: usize,
+    p: &PolyData,
+) -> BTreeMap<(Option<usize>, Rest), TrigPoly> {
     let mut by_group: BTreeMap<(Option<usize>, Rest), TrigPoly> = BTreeMap::new();
     for t in &p.terms {
         let a: Vec<(usize, u16)> = t
@@ -343,30 +421,19 @@ pub fn readable(d: &Derivation, p: &PolyData) -> Readable {
         let slot = poly.entry(trig).or_insert(Ratio::ZERO);
         *slot = slot.checked_add(t.coeff).unwrap_or(*slot);
     }
-    // Choose the shorter form per group, then collect by (a_k, factor).
-    let mut collected: BTreeMap<Option<usize>, BTreeMap<Factor, BTreeMap<Rest, Ratio>>> =
-        BTreeMap::new();
-    for ((key, rest), poly) in &by_group {
-        // The product form, with cos² q_j written as 1 − sin² q_j where that has
-        // fewer terms (sin²q₂ q₃ rather than q₃ − cos²q₂ q₃), joint by joint.
-        let mut reduced = poly.clone();
-        reduced.retain(|_, c| *c != Ratio::ZERO);
-        for j in 0..n {
-            if let Some(c) = cosine_reduced(n, &reduced, j) {
-                if c.len() < reduced.len() {
-                    reduced = c;
-                }
-            }
-        }
-        let product: Vec<(Factor, Ratio)> = reduced
-            .iter()
-            .filter(|(_, c)| **c != Ratio::ZERO)
-            .map(|(m, c)| (product_factor(n, m), *c))
-            .collect();
-        let chosen = match harmonic(n, poly) {
-            Some(h) if h.len() < product.len() => h,
-            _ => product,
-        };
+    by_group
+}
+
+/// An entry's terms by a_k, then by trigonometric factor, then by the monomial in the
+/// other variables: the coefficient.
+type ByFactor = BTreeMap<Option<usize>, BTreeMap<Factor, BTreeMap<Rest, Ratio>>>;
+
+/// Each group's trigonometric polynomial in its shorter form (product or harmonic),
+/// then everything collected again by (a_k, trigonometric factor) → rest → coefficient.
+fn collect_by_factor(n: usize, by_group: &BTreeMap<(Option<usize>, Rest), TrigPoly>) -> ByFactor {
+    let mut collected = ByFactor::new();
+    for ((key, rest), poly) in by_group {
+        let chosen = shorter_form(n, poly);
         let target = collected.entry(*key).or_default();
         for (f, c) in chosen {
             let slot = target
@@ -377,65 +444,67 @@ pub fn readable(d: &Derivation, p: &PolyData) -> Readable {
             *slot = slot.checked_add(c).unwrap_or(*slot);
         }
     }
-    let mut groups = Vec::new();
-    // a_k in increasing k; terms without a coefficient last.
-    let mut keys: Vec<Option<usize>> = collected.keys().copied().collect();
-    keys.sort_by_key(|k| k.unwrap_or(usize::MAX));
-    for key in keys {
-        let mut parts: Vec<(Factor, Vec<(Ratio, Rest)>)> = collected[&key]
-            .iter()
-            .map(|(f, rs)| {
-                let mut terms: Vec<(Ratio, Rest)> = rs
-                    .iter()
-                    .filter(|(_, c)| **c != Ratio::ZERO)
-                    .map(|(r, c)| (*c, r.clone()))
-                    .collect();
-                terms.sort_by_key(|(_, r)| rest_key(r));
-                (f.clone(), terms)
-            })
-            .filter(|(_, t)| !t.is_empty())
-            .collect();
-        parts.sort_by_key(|(f, _)| factor_key(f));
-        if parts.is_empty() {
-            continue;
-        }
-        // Prismatic positions common to every term of a sum are written once.
-        let mut common: Rest = Vec::new();
-        let terms = parts.iter().map(|(_, t)| t.len()).sum::<usize>();
-        if terms > 1 {
-            let first = &parts[0].1[0].1;
-            for &(v, _) in first.iter().filter(|(v, _)| *v >= 2 * n && *v < 3 * n) {
-                let e = parts
-                    .iter()
-                    .flat_map(|(_, t)| t.iter())
-                    .map(|(_, r)| r.iter().find(|(w, _)| *w == v).map_or(0, |(_, e)| *e))
-                    .min()
-                    .unwrap_or(0);
-                if e > 0 {
-                    common.push((v, e));
-                }
-            }
-            if !common.is_empty() {
-                for (_, t) in &mut parts {
-                    for (_, r) in t.iter_mut() {
-                        for (v, e) in r.iter_mut() {
-                            if let Some((_, ce)) = common.iter().find(|(w, _)| w == v) {
-                                *e -= ce;
-                            }
-                        }
-                        r.retain(|(_, e)| *e > 0);
-                    }
-                    t.sort_by_key(|(_, r)| rest_key(r));
-                }
+    collected
+}
+
+/// A trigonometric polynomial as (factor, coefficient) terms: the harmonic form where
+/// it has fewer terms than the product form, else the product form.
+fn shorter_form(n: usize, poly: &TrigPoly) -> Vec<(Factor, Ratio)> {
+    // The product form, with cos² q_j written as 1 − sin² q_j where that has
+    // fewer terms (sin²q₂ q₃ rather than q₃ − cos²q₂ q₃), joint by joint.
+    let mut reduced = poly.clone();
+    reduced.retain(|_, c| *c != Ratio::ZERO);
+    for j in 0..n {
+        if let Some(c) = cosine_reduced(n, &reduced, j) {
+            if c.len() < reduced.len() {
+                reduced = c;
             }
         }
-        groups.push(Group {
-            coefficient: key,
-            common,
-            parts,
-        });
     }
-    Readable { groups }
+    let product: Vec<(Factor, Ratio)> = reduced
+        .iter()
+        .filter(|(_, c)| **c != Ratio::ZERO)
+        .map(|(m, c)| (product_factor(n, m), *c))
+        .collect();
+    match harmonic(n, poly) {
+        Some(h) if h.len() < product.len() => h,
+        _ => product,
+    }
+}
+
+/// The prismatic positions common to every term of a group's sum (of more than one
+/// term), taken out of the terms to be written once.
+fn common_positions(n: usize, parts: &mut [(Factor, Vec<(Ratio, Rest)>)]) -> Rest {
+    let mut common: Rest = Vec::new();
+    let terms = parts.iter().map(|(_, t)| t.len()).sum::<usize>();
+    if terms > 1 {
+        let first = &parts[0].1[0].1;
+        for &(v, _) in first.iter().filter(|(v, _)| *v >= 2 * n && *v < 3 * n) {
+            let e = parts
+                .iter()
+                .flat_map(|(_, t)| t.iter())
+                .map(|(_, r)| r.iter().find(|(w, _)| *w == v).map_or(0, |(_, e)| *e))
+                .min()
+                .unwrap_or(0);
+            if e > 0 {
+                common.push((v, e));
+            }
+        }
+        if !common.is_empty() {
+            for (_, t) in parts.iter_mut() {
+                for (_, r) in t.iter_mut() {
+                    for (v, e) in r.iter_mut() {
+                        if let Some((_, ce)) = common.iter().find(|(w, _)| w == v) {
+                            *e -= ce;
+                        }
+                    }
+                    r.retain(|(_, e)| *e > 0);
+                }
+                t.sort_by_key(|(_, r)| rest_key(r));
+            }
+        }
+    }
+    common
 }
 
 /// Plain text or LaTeX.
