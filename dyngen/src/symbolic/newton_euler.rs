@@ -387,6 +387,7 @@ impl Graph {
 
 /// Exponents of the parameter ("tail") variables.
 type Mono = Vec<u16>;
+/// Graded value: a polynomial in the physical parameters, coefficients functions of q, q̇, q̈.
 /// A graded value Σ_ν ν X_ν (no zero entries).
 type G = BTreeMap<Mono, Id>;
 type GV = [G; 3];
@@ -395,6 +396,7 @@ fn mono_add(a: &Mono, b: &Mono) -> Mono {
     a.iter().zip(b).map(|(x, y)| x + y).collect()
 }
 
+/// Newton–Euler builder: the textbook recursive Newton–Euler algorithm, on graded values.
 struct Ne<'a> {
     g: Graph,
     l: &'a Layout,
@@ -422,6 +424,7 @@ impl Ne<'_> {
         g
     }
 
+    /// Lift: p = Σ_ν ν p_ν, split by monomial ν in the physical parameters (p_ν graph nodes).
     /// A stage-1 polynomial as a graded value.
     fn lift(&mut self, p: &Poly) -> G {
         let tail = self.l.tail;
@@ -449,14 +452,17 @@ impl Ne<'_> {
         out
     }
 
+    /// Graded sum: polynomials in the parameters added coefficient by coefficient.
     fn gadd(&mut self, a: &G, b: &G) -> G {
         self.gcombine(a, b, false)
     }
 
+    /// Graded difference: polynomials in the parameters subtracted coefficient by coefficient.
     fn gsub(&mut self, a: &G, b: &G) -> G {
         self.gcombine(a, b, true)
     }
 
+    /// Graded sum or difference (by `minus`): the loop behind `gadd` and `gsub`.
     /// a ± b, monomial by monomial.
     fn gcombine(&mut self, a: &G, b: &G, minus: bool) -> G {
         let mut out = a.clone();
@@ -473,6 +479,7 @@ impl Ne<'_> {
         out
     }
 
+    /// Graded product: polynomials in the parameters multiplied, monomial by monomial.
     fn gmul(&mut self, a: &G, b: &G) -> G {
         let mut out = G::new();
         for (ma, x) in a {
@@ -729,10 +736,15 @@ impl Backward<'_, '_, '_> {
 /// The Newton–Euler program for the selected terms of τ (without friction), outputs
 /// τ_1 … τ_N; `None` when the method does not apply to this model (parameters inside
 /// trigonometric functions, where monomials are not independent) or numbers overflow.
-pub fn program(st: &Setup, coefficients: &[Poly], a_start: usize, terms: Terms) -> Option<Program> {
-    smallest(st, coefficients, a_start, true, |ne| {
-        let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
-        taus(ne, &links, st.convention)
+pub fn program(
+    setup: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+    terms: Terms,
+) -> Option<Program> {
+    smallest(setup, coefficients, a_start, true, |ne| {
+        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, terms);
+        taus(ne, &links, setup.convention)
     })
 }
 
@@ -748,13 +760,13 @@ const PIVOT_ORDERS: u8 = 4;
 /// it. `None` when the method does not apply
 /// (parameters inside sines and cosines) or every variant overflows.
 fn smallest(
-    st: &Setup,
+    setup: &Setup,
     coefficients: &[Poly],
     a_start: usize,
     latency: bool,
     build: impl Fn(&mut Ne) -> Vec<Id>,
 ) -> Option<Program> {
-    let l = &st.layout;
+    let l = &setup.layout;
     if !l.trig_pairs.is_empty() {
         return None;
     }
@@ -839,20 +851,20 @@ fn taus(ne: &mut Ne, links: &[Link], convention: Convention) -> Vec<Id> {
 /// Christoffel symbols Γ_kij symmetric in i, j, so ∂c_k/∂q̇_j = 2 Σ_i Γ_kij q̇_i =
 /// 2 C_kj. `None` as for [`program`].
 pub fn matrix_program(
-    st: &Setup,
+    setup: &Setup,
     coefficients: &[Poly],
     a_start: usize,
     coriolis: bool,
 ) -> Option<Program> {
-    let l = &st.layout;
+    let l = &setup.layout;
     let terms = Terms {
         velocity: coriolis,
         acceleration: !coriolis,
         gravity: false,
     };
-    smallest(st, coefficients, a_start, true, |ne| {
-        let links = forward(ne, &st.joints, &st.gravity, st.convention, terms);
-        let outs = taus(ne, &links, st.convention);
+    smallest(setup, coefficients, a_start, true, |ne| {
+        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, terms);
+        let outs = taus(ne, &links, setup.convention);
         let n = outs.len();
         let half = ne.g.konst(Ratio::new(1, 2));
         let mut m = vec![ZERO; n * n];
@@ -879,20 +891,20 @@ pub fn matrix_program(
 /// The regressor Y (τ = Y a without friction) as one program with N·`columns`
 /// outputs, row-major; column k is the Newton–Euler τ under L with a = e_k, all
 /// columns sharing the forward pass. `None` as for [`program`].
-pub fn regressor_program(st: &Setup, coefficients: &[Poly], columns: usize) -> Option<Program> {
+pub fn regressor_program(setup: &Setup, coefficients: &[Poly], columns: usize) -> Option<Program> {
     let all = Terms {
         velocity: true,
         acceleration: true,
         gravity: true,
     };
-    smallest(st, coefficients, 0, false, |ne| {
-        let links = forward(ne, &st.joints, &st.gravity, st.convention, all);
+    smallest(setup, coefficients, 0, false, |ne| {
+        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, all);
         let n = links.len();
         let mut outs = vec![ZERO; n * columns];
         for k in 0..coefficients.len().min(columns) {
             ne.column = Some(k);
             ne.lcache.clear();
-            let t = taus(ne, &links, st.convention);
+            let t = taus(ne, &links, setup.convention);
             for (i, id) in t.into_iter().enumerate() {
                 outs[i * columns + k] = id;
             }

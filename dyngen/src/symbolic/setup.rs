@@ -8,6 +8,7 @@ use super::spec::{Elementary, Expr, Ratio, RobotSpec};
 use super::DeriveError;
 use crate::model::JointKind;
 
+/// A tail variable: a physical parameter of the model, π, or sin/cos of a constant angle.
 /// What a tail variable of stage 1 stands for.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TailVar {

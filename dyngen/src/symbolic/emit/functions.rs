@@ -49,7 +49,7 @@ pub(super) struct Functions {
 /// Each function's signature and documentation around its body.
 pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formulas) -> Functions {
     let (n, k) = (d.n(), d.k());
-    let st = quote!(T);
+    let scalar = quote!(T);
     let vn = quote!(::dyngen::nalgebra::SVector<T, #n>);
     let vk = quote!(::dyngen::nalgebra::SVector<T, #k>);
     let mnn = quote!(::dyngen::nalgebra::SMatrix<T, #n, #n>);
@@ -127,7 +127,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         "kinetic_energy",
         "Kinetic energy T = ½ q̇ᵀ M(q) q̇.",
         &[q, qd, a],
-        &st,
+        &scalar,
         &b.kinetic,
         &[],
     ));
@@ -135,7 +135,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         "potential_energy",
         "Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.",
         &[q, a],
-        &st,
+        &scalar,
         &b.potential,
         &[],
     ));

@@ -319,53 +319,55 @@ impl Column<'_, '_, '_> {
 
 /// M(q) (N² outputs, row-major) by composite rigid bodies; `None` as for
 /// [`program`](super::program).
-pub fn mass_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
-    smallest(st, coefficients, a_start, true, |ne| mass_outputs(ne, st))
+pub fn mass_program(setup: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
+    smallest(setup, coefficients, a_start, true, |ne| {
+        mass_outputs(ne, setup)
+    })
 }
 
 /// M(q) (N² outputs, row-major) then C q̇ + g (N outputs) in one program, for forward
 /// dynamics: the sines, cosines and rotations are shared. `None` as for
 /// [`program`](super::program).
-pub fn forward_program(st: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
+pub fn forward_program(setup: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
     let bias = Terms {
         velocity: true,
         acceleration: false,
         gravity: true,
     };
-    smallest(st, coefficients, a_start, true, |ne| {
-        let mut outs = mass_outputs(ne, st);
-        let links = forward(ne, &st.joints, &st.gravity, st.convention, bias);
-        outs.extend(taus(ne, &links, st.convention));
+    smallest(setup, coefficients, a_start, true, |ne| {
+        let mut outs = mass_outputs(ne, setup);
+        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, bias);
+        outs.extend(taus(ne, &links, setup.convention));
         outs
     })
 }
 
 /// The N² entries of M by composite rigid bodies, in `ne`'s graph.
-fn mass_outputs(ne: &mut Ne, st: &Setup) -> Vec<Id> {
+fn mass_outputs(ne: &mut Ne, setup: &Setup) -> Vec<Id> {
     let none = Terms {
         velocity: false,
         acceleration: false,
         gravity: false,
     };
-    let kinds: Vec<JointKind> = st.joints.iter().map(|j| j.kind).collect();
+    let kinds: Vec<JointKind> = setup.joints.iter().map(|j| j.kind).collect();
     // The forward pass without velocity, acceleration or gravity: only the rotations
     // and offsets are used.
-    let links = forward(ne, &st.joints, &st.gravity, st.convention, none);
+    let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, none);
     let n = links.len();
     let r: Vec<[[Id; 3]; 3]> = links
         .iter()
         .map(|l| std::array::from_fn(|a| std::array::from_fn(|b| grade0(ne, &l.r[a][b]))))
         .collect();
     let offset = links.iter().map(|l| l.offset.clone()).collect();
-    let own = st.joints.iter().map(|j| own_body(ne, j)).collect();
-    let rotors: Vec<Option<G>> = st
+    let own = setup.joints.iter().map(|j| own_body(ne, j)).collect();
+    let rotors: Vec<Option<G>> = setup
         .joints
         .iter()
         .map(|j| j.rotor.as_ref().map(|p| ne.lift(p)))
         .collect();
     let mut crb = Crb {
         ne,
-        convention: st.convention,
+        convention: setup.convention,
         r,
         offset,
         own,
@@ -383,7 +385,7 @@ fn mass_outputs(ne: &mut Ne, st: &Setup) -> Vec<Id> {
         };
         for k in (0..=j).rev() {
             let (f, nn) = col.wrench(k, &unit);
-            let u = axis(st.convention, &col.crb.r[k]);
+            let u = axis(setup.convention, &col.crb.r[k]);
             let g = &mut col.crb.ne.g;
             let mut e = match kinds[k] {
                 JointKind::Revolute => dot(g, &u, &nn),

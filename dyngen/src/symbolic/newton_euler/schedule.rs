@@ -237,8 +237,8 @@ mod tests {
         let y = g.mul(c2, s1);
         let z = g.add(x, qdd2);
         let w = g.neg(a);
-        let st = staged(&g, 2);
-        let stage = |id: Id| st[id.0 as usize];
+        let stages = staged(&g, 2);
+        let stage = |id: Id| stages[id.0 as usize];
         assert_eq!([stage(s1), stage(c2), stage(qdd2), stage(a)], [1, 2, 2, 0]);
         assert_eq!([stage(x), stage(y), stage(z), stage(w)], [1, 2, 2, 0]);
     }
@@ -251,17 +251,17 @@ mod tests {
         // A dead node: never placed.
         let v = g.var(0);
         g.add(v, v);
-        let st = staged(&g, 2);
+        let stages = staged(&g, 2);
         let plain = emission_order(&g, &outs, &vec![0; g.nodes.len()]);
-        let by_stage = emission_order(&g, &outs, &st);
+        let by_stage = emission_order(&g, &outs, &stages);
         assert_topological(&g, &plain, &outs);
         assert_topological(&g, &by_stage, &outs);
         assert_eq!(plain.len(), by_stage.len());
-        let first2 = by_stage.iter().position(|&i| st[i] == 2).unwrap();
-        assert!(by_stage[first2..].iter().all(|&i| st[i] == 2));
+        let first2 = by_stage.iter().position(|&i| stages[i] == 2).unwrap();
+        assert!(by_stage[first2..].iter().all(|&i| stages[i] == 2));
         // Depth first, D₀ (stage 2) comes before E₁ (stage 1).
-        let first2_plain = plain.iter().position(|&i| st[i] == 2).unwrap();
-        let last1_plain = plain.iter().rposition(|&i| st[i] == 1).unwrap();
+        let first2_plain = plain.iter().position(|&i| stages[i] == 2).unwrap();
+        let last1_plain = plain.iter().rposition(|&i| stages[i] == 1).unwrap();
         assert!(first2_plain < last1_plain);
     }
 
