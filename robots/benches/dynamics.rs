@@ -39,8 +39,8 @@ use dyngen::nalgebra::SVector;
 use dyngen::{Dynamics, JointKind};
 use robots::planar2r::{Planar2R, Planar2RParams};
 use robots::{
-    anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5, Anthropomorphic3R, CurvedWrist,
-    Cylindrical, Panda, Puma560, Scara, Stanford, Ur5,
+    anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5,
+    Anthropomorphic3R, CurvedWrist, Cylindrical, Panda, Puma560, Scara, Stanford, Ur5,
 };
 use std::hint::black_box;
 use std::time::{Duration, Instant};

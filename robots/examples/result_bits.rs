@@ -91,5 +91,6 @@ fn main() {
     show!(Puma560, 6, 60, robots::puma560::rtb_params());
     show!(Ur5, 6, 56, robots::ur5::rtb_params());
     show!(Stanford, 6, 46, robots::stanford::rtb_params());
+    show!(CurvedWrist, 6, 44, robots::curved_wrist::sample_params());
     show!(Panda, 7, 71, robots::panda::rtb_params());
 }

@@ -158,7 +158,7 @@ impl Derivation {
 fn plain(p: &Poly) -> Result<PolyData, DeriveError> {
     let mut terms = Vec::with_capacity(p.nterms());
     for t in p {
-        let coeff = ring::ratio_of(&t.coefficient).ok_or_else(|| {
+        let coeff = ring::ratio_of(t.coefficient).ok_or_else(|| {
             DeriveError::TooLarge("a coefficient is outside the range of f64 and i128".into())
         })?;
         let vars = t

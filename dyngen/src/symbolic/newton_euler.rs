@@ -441,7 +441,7 @@ impl Ne<'_> {
         let tail = self.l.tail;
         let mut out = G::new();
         for t in p {
-            let mut node = self.g.konst(ratio_of(&t.coefficient));
+            let mut node = self.g.konst(ratio_of(t.coefficient));
             for (v, e) in t.exponents[..tail].iter().enumerate() {
                 for _ in 0..*e {
                     let x = self.g.var(v);

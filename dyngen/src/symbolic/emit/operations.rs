@@ -13,6 +13,10 @@ use std::collections::BTreeSet;
 /// sin_cos calls]` expanded and emitted.
 pub(super) type Row = (&'static str, [usize; 4], [usize; 4]);
 
+/// A function's name, its expanded (mul, add), its emitted program and the (mul, add)
+/// it does outside that program.
+type Measured<'p> = (&'static str, (usize, usize), &'p Program, (usize, usize));
+
 /// The rows of `mass_matrix`, `coriolis_matrix`, `coriolis_vector`, `gravity`,
 /// `inverse_dynamics`, `nonlinear_effects` and, in the Newton–Euler form, `regressor`.
 pub(super) fn table(d: &Derivation) -> Vec<Row> {
@@ -28,8 +32,7 @@ pub(super) fn table(d: &Derivation) -> Vec<Row> {
         let entries = d.friction.iter().filter(|f| !f.terms.is_empty()).count();
         (m, a + entries)
     };
-    // (function, expanded (mul, add), emitted program, extra (mul, add) outside it)
-    let mut rows: Vec<(&'static str, (usize, usize), &Program, (usize, usize))> = vec![
+    let mut rows: Vec<Measured> = vec![
         ("mass_matrix", naive_counts(&d.mass), &pr.mass, (0, 0)),
         (
             "coriolis_matrix",
