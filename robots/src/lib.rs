@@ -1,4 +1,4 @@
-//! Ready models built with `dyngen_macros::dynamics!`, each fully symbolic, with
+//! Ready models built with `dyngen_macros::dynamics!`, symbolic (all but `CurvedWrist`'s geometry), with
 //! numeric parameter sets documented with their source.
 //!
 //! Your own arm is one macro call away; this one (a pendulum: a point mass m at

@@ -1,8 +1,8 @@
 //! The bodies of the generated dynamics functions: M(q), C(q, q̇), c = C q̇, g(q), the
 //! nonlinear effects, τ, friction, the energies, the regressor Y and the forward
 //! dynamics. Each comes from its optimised program (Symbolica's evaluator or the
-//! Newton–Euler form, lowered by [`program_body`]); `DYNGEN_EMITTER=monomial` asks for
-//! the monomial-CSE bodies of [`Body`] instead (kept for comparison).
+//! Newton–Euler form, lowered by [`super::program`]); `DYNGEN_EMITTER=monomial` asks for
+//! the monomial-CSE bodies of [`super::body`] instead (kept for comparison).
 
 use super::super::{Derivation, PolyData, Term};
 use super::body::{by_coefficient, finish, matrix, symmetric, tlit, var_ident, vector, Body};

@@ -12,18 +12,18 @@
 //! - [`numeric_model`]: `model(p)`, the same robot for `dyngen::numeric`;
 //! - [`trait_impl`]: `impl dyngen::Dynamics<N, K>`.
 
-mod body;
-mod coefficients;
-mod constants;
-mod dispatch;
-mod formulas;
-mod functions;
-mod numeric_model;
-mod operations;
-mod params;
-mod program;
-mod solve;
-mod trait_impl;
+pub mod body;
+pub mod coefficients;
+pub mod constants;
+pub mod dispatch;
+pub mod formulas;
+pub mod functions;
+pub mod numeric_model;
+pub mod operations;
+pub mod params;
+pub mod program;
+pub mod solve;
+pub mod trait_impl;
 
 use super::Derivation;
 use proc_macro2::{Ident, TokenStream};
