@@ -301,13 +301,18 @@ pub(super) fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) 
 
 /// An N×N matrix from its row-major entries, through `ArrayStorage` (column-major).
 pub(super) fn matrix(n: usize, entries: &[TokenStream]) -> TokenStream {
-    let cols: Vec<TokenStream> = (0..n)
+    rectangular(n, n, entries)
+}
+
+/// A `rows`×`cols` matrix from its row-major entries, through `ArrayStorage`.
+pub(super) fn rectangular(rows: usize, cols: usize, entries: &[TokenStream]) -> TokenStream {
+    let columns: Vec<TokenStream> = (0..cols)
         .map(|j| {
-            let col: Vec<&TokenStream> = (0..n).map(|i| &entries[i * n + j]).collect();
+            let col: Vec<&TokenStream> = (0..rows).map(|i| &entries[i * cols + j]).collect();
             quote!([#(#col),*])
         })
         .collect();
-    quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
+    quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#columns),*])))
 }
 
 /// A vector from its entries, through `ArrayStorage`.

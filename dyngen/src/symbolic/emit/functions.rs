@@ -5,7 +5,9 @@
 //! the monomial-CSE bodies of [`super::body`] instead (kept for comparison).
 
 use super::super::{Derivation, PolyData, Term};
-use super::body::{by_coefficient, finish, matrix, symmetric, tlit, var_ident, vector, Body};
+use super::body::{
+    by_coefficient, finish, matrix, rectangular, symmetric, tlit, var_ident, vector, Body,
+};
 use super::dispatch::{dispatched, Ty};
 use super::formulas::Formulas;
 use super::program::program_body;
@@ -443,7 +445,7 @@ fn regressor_with_friction(
             entries[idx] = quote!(#prev + #factor);
         }
     }
-    regressor_matrix(n, k, &entries)
+    rectangular(n, k, &entries)
 }
 
 /// The regressor from the expanded τ: Y_ik = ∂τ_i/∂a_k. Built only where it is
@@ -462,19 +464,8 @@ fn expanded_regressor(d: &Derivation) -> TokenStream {
             y[i * k + (av - a_start)] = yb.poly(&ts);
         }
     }
-    let y_matrix = regressor_matrix(n, k, &y);
+    let y_matrix = rectangular(n, k, &y);
     finish(d, yb, &["q", "qd", "qdd"], y_matrix)
-}
-
-/// The N×K regressor from its row-major entries.
-fn regressor_matrix(n: usize, k: usize, entries: &[TokenStream]) -> TokenStream {
-    let cols: Vec<TokenStream> = (0..k)
-        .map(|kk| {
-            let col: Vec<&TokenStream> = (0..n).map(|i| &entries[i * k + kk]).collect();
-            quote!([#(#col),*])
-        })
-        .collect();
-    quote!(::dyngen::nalgebra::SMatrix::from_array_storage(::dyngen::nalgebra::ArrayStorage([#(#cols),*])))
 }
 
 /// The regressor's expanded entries Y_ik = ∂τ_i/∂a_k term by term (for the operation
