@@ -78,7 +78,7 @@ fn threads_derive_at_once() {
     }
     assert_eq!(planar.len(), 4);
     assert_eq!(pendulum.len(), 2);
-    // The seed's 2R arm has exactly the five textbook groups (DESIGN.md).
+    // The seed's 2R arm has exactly the five textbook groups (docs/derivation.md).
     assert_eq!((planar[0].n(), planar[0].k()), (2, 5));
     assert_eq!(pendulum[0].n(), 1);
     assert!(

@@ -1,6 +1,6 @@
 //! The printed formulas (`*_FORMULAS`, `*_LATEX`) read back: two small evaluators
 //! written here (text and LaTeX) parse and evaluate them; the 2R arm's must equal the
-//! textbook closed forms of DESIGN.md, every printed entry of M, C, c and g of several
+//! textbook closed forms of docs/derivation.md, every printed entry of M, C, c and g of several
 //! robots must agree with the generated functions at random states, and every printed
 //! coefficient definition with `coefficients()` (the text must not drift from the code).
 
@@ -194,7 +194,7 @@ fn the_evaluator_reads_what_it_should() {
 
 #[test]
 fn planar2r_reads_as_the_textbook() {
-    // The printed forms of DESIGN.md, written with cos/sin of the joint angles.
+    // The printed forms of docs/derivation.md, written with cos/sin of the joint angles.
     assert_eq!(Planar2R::MASS_MATRIX_FORMULAS[0], "a1 + 2*a2*cos(q2)");
     assert_eq!(Planar2R::MASS_MATRIX_FORMULAS[1], "a2*cos(q2) + a3");
     assert_eq!(Planar2R::MASS_MATRIX_FORMULAS[3], "a3");
@@ -216,7 +216,7 @@ fn planar2r_printed_equals_textbook_closed_forms() {
         let q = [rng.range(-3.2, 3.2), rng.range(-3.2, 3.2)];
         let qd = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
         let (c1, c2, s2, c12) = (q[0].cos(), q[1].cos(), q[1].sin(), (q[0] + q[1]).cos());
-        // DESIGN.md: M₁₁ = a₁ + 2a₂ cos q₂, M₁₂ = a₃ + a₂ cos q₂, M₂₂ = a₃,
+        // docs/derivation.md: M₁₁ = a₁ + 2a₂ cos q₂, M₁₂ = a₃ + a₂ cos q₂, M₂₂ = a₃,
         // c₁ = −a₂ sin q₂ (q̇₂² + 2 q̇₁ q̇₂), c₂ = a₂ sin q₂ q̇₁²,
         // g₁ = a₄ cos q₁ + a₅ cos(q₁+q₂), g₂ = a₅ cos(q₁+q₂).
         let m = [
@@ -336,10 +336,10 @@ fn printed_formulas_agree_with_generated_code() {
     check!(Stanford, 5);
 }
 
-/// The 2R arm's printed C as in DESIGN.md.
+/// The 2R arm's printed C as in docs/derivation.md.
 #[test]
 fn planar2r_printed_coriolis_matrix_is_the_textbook() {
-    // The 2R arm's C as in DESIGN.md: C11 = −a2 s2 q̇2, C12 = −a2 s2 (q̇1 + q̇2),
+    // The 2R arm's C as in docs/derivation.md: C11 = −a2 s2 q̇2, C12 = −a2 s2 (q̇1 + q̇2),
     // C21 = a2 s2 q̇1, C22 = 0 (checked as values: the text's form is the printer's).
     let mut rng = Rng(9);
     for _ in 0..20 {

@@ -1,4 +1,4 @@
-//! The planar 2R arm against the textbook (DESIGN.md), the numeric reference and
+//! The planar 2R arm against the textbook (docs/derivation.md), the numeric reference and
 //! physics.
 
 use dyngen_tests::*;
