@@ -517,10 +517,11 @@ mod tests {
     fn the_pinned_symbolica_version_is_the_one_in_the_key() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let manifest = std::fs::read_to_string(root.join("Cargo.toml")).expect("Cargo.toml");
+        // The inline table's opening brace as `\u{7b}`: balanced in the source, so brace
+        // counters (editors, line tools) do not run past this test.
+        let pin = ["symbolica = \u{7b} version = \"=", SYMBOLICA_VERSION, "\""].concat();
         assert!(
-            manifest.contains(&format!(
-                "symbolica = {{ version = \"={SYMBOLICA_VERSION}\""
-            )),
+            manifest.contains(&pin),
             "the workspace no longer pins symbolica ={SYMBOLICA_VERSION}: update \
              cache::SYMBOLICA_VERSION"
         );

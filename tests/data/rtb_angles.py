@@ -6,11 +6,12 @@ here). tests/tests/constant_angles.rs describes the same arms in `dynamics!`.
 Run by hand (not in CI):  pip install roboticstoolbox-python && python3 rtb_angles.py
 Motor inertia Jm = 0, gear ratio G = 1, friction B = 0, Tc = 0: rigid-body dynamics only.
 """
-import json
 from math import pi
 
 import numpy as np
 import roboticstoolbox as rtb
+
+import rtb_fixtures  # the fixture writer (its own fixtures only when run as a script)
 
 
 def tensor(xx, yy, zz, xy=0.0, xz=0.0, yz=0.0):
@@ -22,44 +23,7 @@ def deg(x):
 
 
 def fixture(name, links, qlims, seed):
-    robot = rtb.DHRobot(links, name=name)
-    for link in robot.links:
-        link.Jm = 0.0
-        link.G = 1.0
-        link.B = 0.0
-        link.Tc = [0.0, 0.0]
-    rng = np.random.default_rng(seed)
-    out_links = []
-    for L in robot.links:
-        out_links.append({
-            "joint_type": "P" if L.isprismatic else "R",
-            "theta": float(L.theta), "d": float(L.d), "a": float(L.a), "alpha": float(L.alpha),
-            "offset": float(L.offset),
-            "m": float(L.m), "r": [float(x) for x in L.r], "I": [[float(x) for x in row] for row in L.I],
-            "Jm": 0.0, "G": 1.0, "B": 0.0, "Tc": [0.0, 0.0],
-        })
-    states = []
-    for _ in range(50):
-        q = np.array([rng.uniform(lo, hi) for lo, hi in qlims])
-        qd = rng.uniform(-2, 2, robot.n)
-        qdd = rng.uniform(-2, 2, robot.n)
-        states.append({
-            "q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(),
-            "tau": robot.rne(q, qd, qdd).tolist(),
-            "M": robot.inertia(q).tolist(),
-            "g": robot.gravload(q).tolist(),
-            "Cqd": (robot.coriolis(q, qd) @ qd).tolist(),
-        })
-    out = {
-        "schema": "rtb-dh-oracle/1", "model": name,
-        "rtb_version": rtb.__version__,
-        "modifications": "every link: Jm=0, G=1, B=0, Tc=[0,0]",
-        "convention": "modified_DH" if robot.mdh else "standard_DH", "n": robot.n,
-        "gravity": [float(x) for x in robot.gravity],
-        "links": out_links, "states": states,
-    }
-    with open(f"{name}_rtb.json", "w") as f:
-        json.dump(out, f, indent=1)
+    rtb_fixtures.fixture(name, rtb.DHRobot(links, name=name), seed, qlims=qlims)
 
 
 R, P = (-pi, pi), (0.0, 0.5)

@@ -63,9 +63,10 @@ def fixture(name, robot, seed, qlims=None):
         json.dump(out, f, indent=1)
 
 
-fixture("panda", rtb.models.DH.Panda(), 7)
-ur5 = rtb.models.DH.Ur5() if hasattr(rtb.models.DH, "Ur5") else rtb.models.DH.UR5()
-tensors = [(3.7, 0.15, 2), (8.393, 0.425, 0), (2.33, 0.392, 0), (1.219, 0.12, 2), (1.219, 0.12, 2), (0.1897, 0.04, 2)]
-for link, (m, l, axis) in zip(ur5.links, tensors):
-    link.I = cylinder(m, 0.06, l, axis)
-fixture("ur5", ur5, 5, qlims=[(-np.pi, np.pi)] * 6)
+if __name__ == "__main__":
+    fixture("panda", rtb.models.DH.Panda(), 7)
+    ur5 = rtb.models.DH.Ur5() if hasattr(rtb.models.DH, "Ur5") else rtb.models.DH.UR5()
+    tensors = [(3.7, 0.15, 2), (8.393, 0.425, 0), (2.33, 0.392, 0), (1.219, 0.12, 2), (1.219, 0.12, 2), (0.1897, 0.04, 2)]
+    for link, (m, l, axis) in zip(ur5.links, tensors):
+        link.I = cylinder(m, 0.06, l, axis)
+    fixture("ur5", ur5, 5, qlims=[(-np.pi, np.pi)] * 6)
