@@ -43,7 +43,7 @@ pub use dynamics::Dynamics;
 pub use linalg::NotPositiveDefinite;
 #[cfg(any(feature = "std", feature = "alloc"))]
 pub use model::Model;
-pub use model::{compose, Convention, JointKind, Link, Transform};
+pub use model::{compose, Convention, JointKind, JointLimits, Link, Transform};
 pub use nalgebra;
 
 /// Generated code wraps the items that need allocation (`model()`) in this macro: it

@@ -1,5 +1,30 @@
-//! The numeric robot model: a serial chain described by a standard Denavit–Hartenberg
-//! table and each link's inertial data, with every value a plain `f64`.
+//! The numeric robot model: a serial chain of links, each with its joint, its inertial
+//! data and its limits, with every value a plain `f64`.
+//!
+//! A [`Model`] places its link frames in one of three ways ([`Convention`]), with
+//! q_i the joint variable, ⁱ⁻¹T_i(q_i) the pose of link frame {i} in frame {i−1} and
+//! {0} the base frame:
+//!
+//! - **standard (distal) DH**: ⁱ⁻¹T_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i), joint i about or
+//!   along z_{i−1};
+//! - **modified (proximal) DH** (Craig, Khalil–Kleinfinger):
+//!   ⁱ⁻¹T_i = Rx(α_{i−1})·Tx(a_{i−1})·Rz(θ_i)·Tz(d_i), joint i about or along z_i;
+//! - **the general joint model** (Featherstone's tree transform and joint transform, as
+//!   in Pinocchio and as URDF files describe arms): each link carries a constant
+//!   `origin` O_i (a homogeneous transform from frame {i−1} to the joint frame) and a
+//!   unit `axis` u_i in the joint frame, and
+//!
+//!   ⁱ⁻¹T_i(q_i) = O_i·Rot(u_i, q_i) (revolute) or ⁱ⁻¹T_i(q_i) = O_i·Trans(q_i·u_i)
+//!   (prismatic),
+//!
+//!   so link frame {i} is the joint frame after the joint's motion. The DH fields
+//!   `theta`, `d`, `a`, `alpha` are ignored.
+//!
+//! In every convention a link's centre of mass and inertia are expressed in its own
+//! frame {i}, `Model::gravity` is in the world frame, `Model::base` places frame {0} in
+//! the world and `Model::tool` is a pose in the last link frame. [`Model::general_form`]
+//! writes a DH chain in the general form; [`Model::standard_form`] writes a modified
+//! chain in standard DH.
 //!
 //! This is what [`crate::numeric`] consumes and what generated code hands out through
 //! its `model(&params)` function, so a user can cross-check a generated model against
@@ -15,9 +40,11 @@ use nalgebra::ComplexField;
 /// The kind of a joint: σ = 0 (revolute) or σ = 1 (prismatic).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum JointKind {
-    /// Rotation about z_{i−1}: θ_i = q_i + offset.
+    /// Rotation by q_i: about z_{i−1} with θ_i = q_i + offset (standard DH), about z_i
+    /// with θ_i = q_i + offset (modified DH), or about the link's `axis` (general).
     Revolute,
-    /// Translation along z_{i−1}: d_i = q_i + offset.
+    /// Translation by q_i: along z_{i−1} with d_i = q_i + offset (standard DH), along z_i
+    /// with d_i = q_i + offset (modified DH), or along the link's `axis` (general).
     Prismatic,
 }
 
@@ -32,13 +59,55 @@ pub enum Convention {
     /// ⁱ⁻¹T_i = Rot_x(α_{i−1})·Trans_x(a_{i−1})·Rot_z(θ_i)·Trans_z(d_i), where row i holds
     /// α_{i−1} and a_{i−1} in its `alpha` and `a`; joint i moves about/along z_i.
     Modified,
+    /// The general joint model: each link's joint is placed by the link's `origin`, a
+    /// constant homogeneous transform O_i from the previous link's frame (the base frame
+    /// {0} for the first) to the joint frame; joint i then rotates about (revolute) or
+    /// translates along (prismatic) the unit vector u_i = `axis` of that frame:
+    /// ⁱ⁻¹T_i(q_i) = O_i·Rot(u_i, q_i) or ⁱ⁻¹T_i(q_i) = O_i·Trans(q_i·u_i). Link frame i is
+    /// the joint frame after the motion; the link's `com` and `inertia` are expressed in
+    /// it. The DH fields `theta`, `d`, `a` and `alpha` are ignored (offsets belong in
+    /// `origin`).
+    General,
+}
+
+/// A joint's limits, as a URDF `<limit>` lists them. Informative only: nothing in
+/// [`crate::numeric`] enforces them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimits {
+    /// Lowest position q_i (rad or m).
+    pub lower: f64,
+    /// Highest position q_i (rad or m).
+    pub upper: f64,
+    /// Largest speed |q̇_i| (rad/s or m/s).
+    pub velocity: f64,
+    /// Largest actuator effort |τ_i| (N·m or N).
+    pub effort: f64,
+}
+
+impl JointLimits {
+    /// No limits: positions in (−∞, +∞), speed and effort up to +∞.
+    pub const UNLIMITED: JointLimits = JointLimits {
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+        velocity: f64::INFINITY,
+        effort: f64::INFINITY,
+    };
+}
+
+impl Default for JointLimits {
+    /// [`JointLimits::UNLIMITED`].
+    fn default() -> Self {
+        JointLimits::UNLIMITED
+    }
 }
 
 /// One row of the table: joint i and the link it moves (link i, frame i).
 ///
 /// Standard DH: ⁱ⁻¹A_i = Rot_z(θ_i)·Trans_z(d_i)·Trans_x(a_i)·Rot_x(α_i).
 /// For a revolute joint `theta` is the constant offset added to q_i; for a prismatic
-/// joint `d` is the constant offset added to q_i.
+/// joint `d` is the constant offset added to q_i. Modified DH reads the same fields
+/// (see [`Convention::Modified`]); the general joint model reads `origin` and `axis`
+/// instead (see [`Convention::General`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
     /// Revolute or prismatic.
@@ -51,6 +120,12 @@ pub struct Link {
     pub a: f64,
     /// α_i, rad.
     pub alpha: f64,
+    /// [`Convention::General`] only: the constant pose O_i of the joint frame in the
+    /// previous link's frame (row-major homogeneous transform; default [`IDENTITY`]).
+    pub origin: [[f64; 4]; 4],
+    /// [`Convention::General`] only: the joint axis u_i in the joint frame, a unit
+    /// vector (default `[0.0, 0.0, 1.0]`).
+    pub axis: [f64; 3],
     /// Mass m_i, kg.
     pub mass: f64,
     /// Centre of mass r_ci in frame i, m.
@@ -65,10 +140,13 @@ pub struct Link {
     pub coulomb: f64,
     /// Reflected rotor inertia G² J_m, added to M_ii (0 for none).
     pub rotor_inertia: f64,
+    /// Position, speed and effort limits (every convention; default unlimited).
+    pub limits: JointLimits,
 }
 
 impl Default for Link {
-    /// A massless revolute link with all DH values zero.
+    /// A massless revolute link with all DH values zero, the identity `origin`, the
+    /// `axis` z and no limits.
     fn default() -> Self {
         Link {
             kind: JointKind::Revolute,
@@ -76,12 +154,15 @@ impl Default for Link {
             d: 0.0,
             a: 0.0,
             alpha: 0.0,
+            origin: IDENTITY,
+            axis: [0.0, 0.0, 1.0],
             mass: 0.0,
             com: [0.0; 3],
             inertia: [0.0; 6],
             viscous: 0.0,
             coulomb: 0.0,
             rotor_inertia: 0.0,
+            limits: JointLimits::UNLIMITED,
         }
     }
 }
@@ -94,7 +175,7 @@ impl Link {
     }
 }
 
-/// The 4×4 identity, for [`Model::base`].
+/// The 4×4 identity, for [`Model::base`], [`Model::tool`] and [`Link::origin`].
 pub const IDENTITY: [[f64; 4]; 4] = [
     [1.0, 0.0, 0.0, 0.0],
     [0.0, 1.0, 0.0, 0.0],
@@ -110,9 +191,9 @@ pub struct Model {
     pub links: Vec<Link>,
     /// Gravitational acceleration g₀ in the world frame, m/s² (e.g. `[0, 0, -9.81]`).
     pub gravity: [f64; 3],
-    /// Standard or modified DH.
+    /// Standard DH, modified DH or the general joint model.
     pub convention: Convention,
-    /// Pose of the DH base frame {0} in the world frame (row-major homogeneous
+    /// Pose of the base frame {0} in the world frame (row-major homogeneous
     /// transform; only its rotation affects the dynamics, by turning gravity).
     pub base: [[f64; 4]; 4],
     /// Tool point in the last link frame (row-major homogeneous transform; no effect on
@@ -150,7 +231,7 @@ fn rot_x(alpha: f64) -> nalgebra::Matrix3<f64> {
 #[cfg(any(feature = "std", feature = "alloc"))]
 impl Model {
     /// The same chain as a standard-DH model with the identity base and gravity in
-    /// frame {0}: what the numeric algorithms work on.
+    /// frame {0}.
     ///
     /// A modified-DH chain T₁⋯T_N with T_i = Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i) equals
     /// Rx(α₀) Tx(a₀) · A₁⋯A_N with standard rows A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i),
@@ -158,11 +239,21 @@ impl Model {
     /// commute. Standard frame i is modified frame i moved by P_i = Tx(a_i) Rx(α_i), so
     /// link i's centre of mass becomes P_i⁻¹ r_c and its inertia R_Pᵀ I R_P; the
     /// leading Rx(α₀) turns gravity.
+    ///
+    /// # Panics
+    ///
+    /// If the model is [`Convention::General`]: a general chain has no DH form in
+    /// general (its axes need not meet the DH conditions). Use [`Model::general_form`]
+    /// to bring models to one form; every function of [`crate::numeric`] takes all
+    /// three conventions.
     pub fn standard_form(&self) -> Model {
         let rb = nalgebra::Matrix3::from_fn(|i, j| self.base[i][j]);
         let mut g = rb.transpose() * nalgebra::Vector3::from(self.gravity);
         let links = match self.convention {
             Convention::Standard => self.links.clone(),
+            Convention::General => {
+                panic!("Model::standard_form: a Convention::General model has no DH form")
+            }
             Convention::Modified => {
                 let n = self.links.len();
                 if let Some(first) = self.links.first() {
@@ -206,6 +297,96 @@ impl Model {
             convention: Convention::Standard,
             base: IDENTITY,
             tool: self.tool,
+        }
+    }
+}
+
+/// The row-major product a·b of two homogeneous transforms.
+#[cfg(any(feature = "std", feature = "alloc"))]
+fn mul(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
+    core::array::from_fn(|i| core::array::from_fn(|j| (0..4).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+#[cfg(any(feature = "std", feature = "alloc"))]
+impl Model {
+    /// The same arm as a [`Convention::General`] model, with the same `base` and
+    /// `gravity`, in which the bodies move exactly as in `self` (a general model is
+    /// returned as it is). The DH fields of the result are zero; kinds, masses,
+    /// friction, rotor inertias and limits are kept.
+    ///
+    /// - **Modified DH**: ⁱ⁻¹T_i = Rx(α_{i−1})·Tx(a_{i−1})·Rz(θ_i)·Tz(d_i), and Rz, Tz
+    ///   commute, so with the joint's motion split off (θ_i = q_i + `theta` or
+    ///   d_i = q_i + `d`) origin_i = Rx(α_{i−1})·Tx(a_{i−1})·Rz(`theta`)·Tz(`d`) and
+    ///   axis_i = z. The link frames are the same; centres of mass, inertias and the
+    ///   tool are unchanged.
+    /// - **Standard DH**: the product A₁⋯A_N with A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)
+    ///   regroups as T'₁⋯T'_N·P_N with P_i = Tx(a_i)·Rx(α_i) (P₀ = 1) and
+    ///   T'_i = P_{i−1}·Rz(θ_i)·Tz(d_i): origin_i = P_{i−1}·Rz(`theta`)·Tz(`d`),
+    ///   axis_i = z. General link frame i is the joint frame on z_{i−1} after the
+    ///   motion, i.e. standard frame i = general frame i · P_i: link i's centre of mass
+    ///   becomes P_i·r_c = Rx(α_i)·r_c + (a_i, 0, 0), its inertia Rx(α_i)·I·Rx(α_i)ᵀ, and
+    ///   the tool P_N·tool.
+    pub fn general_form(&self) -> Model {
+        use Transform::{RotX, RotZ, Trans};
+        let joint = |l: &Link| [RotZ(l.theta), Trans([0.0, 0.0, l.d])];
+        let general = |l: &Link, origin, com, inertia| Link {
+            theta: 0.0,
+            d: 0.0,
+            a: 0.0,
+            alpha: 0.0,
+            origin,
+            axis: [0.0, 0.0, 1.0],
+            com,
+            inertia,
+            ..l.clone()
+        };
+        let (links, tool) = match self.convention {
+            Convention::General => return self.clone(),
+            Convention::Modified => {
+                let links = self
+                    .links
+                    .iter()
+                    .map(|l| {
+                        let [rz, tz] = joint(l);
+                        let origin = compose(&[RotX(l.alpha), Trans([l.a, 0.0, 0.0]), rz, tz]);
+                        general(l, origin, l.com, l.inertia)
+                    })
+                    .collect();
+                (links, self.tool)
+            }
+            Convention::Standard => {
+                let p = |l: &Link| compose(&[Trans([l.a, 0.0, 0.0]), RotX(l.alpha)]);
+                let mut prev = IDENTITY;
+                let links = self
+                    .links
+                    .iter()
+                    .map(|l| {
+                        let origin = mul(&prev, &compose(&joint(l)));
+                        prev = p(l);
+                        let rp = nalgebra::Matrix3::from_fn(|i, j| prev[i][j]);
+                        let c = rp * nalgebra::Vector3::from(l.com)
+                            + nalgebra::Vector3::new(l.a, 0.0, 0.0);
+                        let i = rp * l.inertia_matrix() * rp.transpose();
+                        let inertia = [
+                            i[(0, 0)],
+                            i[(1, 1)],
+                            i[(2, 2)],
+                            i[(0, 1)],
+                            i[(0, 2)],
+                            i[(1, 2)],
+                        ];
+                        general(l, origin, [c[0], c[1], c[2]], inertia)
+                    })
+                    .collect();
+                (links, mul(&prev, &self.tool))
+            }
+        };
+        Model {
+            links,
+            gravity: self.gravity,
+            convention: Convention::General,
+            base: self.base,
+            tool,
         }
     }
 }
@@ -307,6 +488,170 @@ mod tests {
         // Gravity turned by Rx(α₀).
         let g = rot_x(m.links[0].alpha).transpose() * Vector3::from(m.gravity);
         assert!((Vector3::from(std.gravity) - g).norm() < 1e-15);
+    }
+
+    /// The standard chain multiplied out directly: every link frame in frame {0}.
+    fn standard_frames(m: &Model, q: &[f64]) -> Vec<Matrix4<f64>> {
+        let mut t = Matrix4::identity();
+        m.links
+            .iter()
+            .zip(q)
+            .map(|(l, &qi)| {
+                let (theta, d) = match l.kind {
+                    JointKind::Revolute => (qi + l.theta, l.d),
+                    JointKind::Prismatic => (l.theta, qi + l.d),
+                };
+                t = t
+                    * homogeneous(rot_z(theta), Vector3::new(0.0, 0.0, d))
+                    * homogeneous(rot_x(l.alpha), Vector3::new(l.a, 0.0, 0.0));
+                t
+            })
+            .collect()
+    }
+
+    /// The general chain multiplied out directly: Π origin_i·Rot(axis_i, q_i) or
+    /// Π origin_i·Trans(q_i·axis_i).
+    fn general_frames(m: &Model, q: &[f64]) -> Vec<Matrix4<f64>> {
+        let mut t = Matrix4::identity();
+        m.links
+            .iter()
+            .zip(q)
+            .map(|(l, &qi)| {
+                let u = Vector3::from(l.axis);
+                let motion = match l.kind {
+                    JointKind::Revolute => {
+                        nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(u), qi)
+                            .to_homogeneous()
+                    }
+                    JointKind::Prismatic => nalgebra::Translation3::from(u * qi).to_homogeneous(),
+                };
+                t = t * Matrix4::from_fn(|i, j| l.origin[i][j]) * motion;
+                t
+            })
+            .collect()
+    }
+
+    fn test_chain(convention: Convention) -> Model {
+        let kinds = [
+            JointKind::Revolute,
+            JointKind::Prismatic,
+            JointKind::Revolute,
+            JointKind::Prismatic,
+            JointKind::Revolute,
+        ];
+        let links = kinds
+            .iter()
+            .enumerate()
+            .map(|(i, &kind)| Link {
+                kind,
+                theta: 0.3 - 0.2 * i as f64,
+                d: 0.05 + 0.03 * i as f64,
+                a: 0.3 - 0.12 * i as f64,
+                alpha: [0.4, -1.2, 0.7, std::f64::consts::FRAC_PI_2, -2.5][i],
+                mass: 1.0 + i as f64,
+                com: [0.1, -0.05 * i as f64, 0.02],
+                inertia: [0.3, 0.25, 0.2, 0.01, -0.02, 0.015],
+                viscous: 0.1 * i as f64,
+                coulomb: 0.2,
+                rotor_inertia: 0.05 * i as f64,
+                limits: JointLimits {
+                    lower: -1.0 - i as f64,
+                    upper: 2.0,
+                    velocity: 3.0,
+                    effort: 40.0,
+                },
+                ..Default::default()
+            })
+            .collect();
+        Model {
+            links,
+            gravity: [0.2, -0.4, -9.81],
+            convention,
+            base: compose(&[Transform::Trans([0.3, -0.1, 0.8]), Transform::RotY(0.6)]),
+            tool: compose(&[Transform::Trans([0.0, 0.1, 0.2]), Transform::RotZ(-0.3)]),
+        }
+    }
+
+    /// A standard and a modified chain and their general forms put every body at the
+    /// same place in the world, with the same inertia tensor there, and the tool too;
+    /// everything but the geometry is kept.
+    #[test]
+    fn general_form_of_dh_chains_moves_the_same_bodies() {
+        for convention in [Convention::Standard, Convention::Modified] {
+            let m = test_chain(convention);
+            let g = m.general_form();
+            assert_eq!(g.convention, Convention::General);
+            assert_eq!((g.gravity, g.base), (m.gravity, m.base));
+            for (a, b) in g.links.iter().zip(&m.links) {
+                assert_eq!([a.theta, a.d, a.a, a.alpha], [0.0; 4]);
+                assert_eq!(a.axis, [0.0, 0.0, 1.0]);
+                assert_eq!((a.kind, a.mass, a.limits), (b.kind, b.mass, b.limits));
+                assert_eq!(
+                    (a.viscous, a.coulomb, a.rotor_inertia),
+                    (b.viscous, b.coulomb, b.rotor_inertia)
+                );
+            }
+            let base = Matrix4::from_fn(|i, j| m.base[i][j]);
+            let tool = |m: &Model| Matrix4::from_fn(|i, j| m.tool[i][j]);
+            for q in [[0.3, 0.2, -1.1, 0.4, 2.0], [-2.0, -0.1, 0.5, 0.0, -0.7]] {
+                let dh = match convention {
+                    Convention::Standard => standard_frames(&m, &q),
+                    _ => modified_frames(&m, &q),
+                };
+                let gf = general_frames(&g, &q);
+                for i in 0..5 {
+                    let com = |t: Matrix4<f64>, l: &Link| {
+                        base * t * Vector4::new(l.com[0], l.com[1], l.com[2], 1.0)
+                    };
+                    let (cd, cg) = (com(dh[i], &m.links[i]), com(gf[i], &g.links[i]));
+                    assert!((cd - cg).norm() < 1e-14, "{convention:?}: com of link {i}");
+                    let inertia = |t: Matrix4<f64>, l: &Link| {
+                        let r = (base * t).fixed_view::<3, 3>(0, 0).into_owned();
+                        r * l.inertia_matrix() * r.transpose()
+                    };
+                    let (id, ig) = (inertia(dh[i], &m.links[i]), inertia(gf[i], &g.links[i]));
+                    assert!(
+                        (id - ig).norm() < 1e-14,
+                        "{convention:?}: inertia of link {i}"
+                    );
+                }
+                let (td, tg) = (dh[4] * tool(&m), gf[4] * tool(&g));
+                assert!((td - tg).norm() < 1e-14, "{convention:?}: tool");
+                // The general link frames are the modified ones.
+                if convention == Convention::Modified {
+                    for i in 0..5 {
+                        assert!((dh[i] - gf[i]).norm() < 1e-14);
+                    }
+                }
+            }
+            // A general model is already in general form.
+            assert_eq!(g.general_form(), g);
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "no DH form")]
+    fn a_general_chain_has_no_standard_form() {
+        test_chain(Convention::Standard)
+            .general_form()
+            .standard_form();
+    }
+
+    #[test]
+    fn joint_limits_and_general_fields_default() {
+        let u = JointLimits::UNLIMITED;
+        assert_eq!(JointLimits::default(), u);
+        assert_eq!(
+            (u.lower, u.upper, u.velocity, u.effort),
+            (
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::INFINITY
+            )
+        );
+        let l = Link::default();
+        assert_eq!((l.origin, l.axis, l.limits), (IDENTITY, [0.0, 0.0, 1.0], u));
     }
 }
 

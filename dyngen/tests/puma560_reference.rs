@@ -6,10 +6,12 @@
 //! `rtb-dh-oracle/1`, see `tests/data/README.md`). Its conventions are the ones of
 //! [`dyngen::Model`]: standard DH, centres of mass and inertias (about the centre of
 //! mass) in the link frame, gravity as an acceleration in the base frame, τ = M·q̈ + C·q̇ + g.
+//! The same arm written in the general joint model (`Model::general_form`) is checked
+//! against the same data.
 
 use dyngen::nalgebra::DMatrix;
 use dyngen::numeric::{coriolis_vector, gravity, inverse_dynamics, mass_matrix};
-use dyngen::{JointKind, Link, Model};
+use dyngen::{Convention, JointKind, Link, Model};
 use serde_json::Value;
 
 const REFERENCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/puma560.json");
@@ -160,12 +162,21 @@ fn puma560_matches_robotics_toolbox() {
             "{key} is the identity"
         );
     }
-    let model = build_model(&data);
+    let dh = build_model(&data);
     let n = data["n"].as_u64().expect("n") as usize;
-    assert_eq!(model.dof(), n);
+    assert_eq!(dh.dof(), n);
+    // The same arm in the general joint model (origins and axes, moved link frames).
+    let general = dh.general_form();
+    assert_eq!(general.convention, Convention::General);
 
     let states = data["states"].as_array().expect("states");
     assert_eq!(states.len(), 50);
+    for model in [&dh, &general] {
+        check_states(model, states, n);
+    }
+}
+
+fn check_states(model: &Model, states: &[Value], n: usize) {
     let mut worst = [0.0f64; 4];
     for (k, s) in states.iter().enumerate() {
         let q = vector(&s["q"]);
@@ -174,10 +185,10 @@ fn puma560_matches_robotics_toolbox() {
         let m_ref: Vec<f64> = matrix(&s["M"]).concat();
         assert_eq!(m_ref.len(), n * n);
 
-        let tau = inverse_dynamics(&model, &q, &qd, &qdd).unwrap();
-        let m = mass_matrix(&model, &q).unwrap();
-        let g = gravity(&model, &q).unwrap();
-        let cqd = coriolis_vector(&model, &q, &qd).unwrap();
+        let tau = inverse_dynamics(model, &q, &qd, &qdd).unwrap();
+        let m = mass_matrix(model, &q).unwrap();
+        let g = gravity(model, &q).unwrap();
+        let cqd = coriolis_vector(model, &q, &qd).unwrap();
 
         worst[0] = worst[0].max(check("tau", k, &tau, &vector(&s["tau"])));
         worst[1] = worst[1].max(check("M", k, &flatten(&m), &m_ref));
@@ -185,7 +196,7 @@ fn puma560_matches_robotics_toolbox() {
         worst[3] = worst[3].max(check("Cqd", k, &cqd, &vector(&s["Cqd"])));
     }
     eprintln!(
-        "PUMA 560 worst relative errors: tau {:.2e}, M {:.2e}, g {:.2e}, Cqd {:.2e}",
-        worst[0], worst[1], worst[2], worst[3]
+        "PUMA 560 ({:?}) worst relative errors: tau {:.2e}, M {:.2e}, g {:.2e}, Cqd {:.2e}",
+        model.convention, worst[0], worst[1], worst[2], worst[3]
     );
 }

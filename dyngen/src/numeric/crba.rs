@@ -17,16 +17,19 @@
 //! 3. Composite inertias, tip to base: I^c_N = I_N, I^c_i = I_i + I^c_{i+1}
 //!    (spatial inertias about the same point simply add).
 //! 4. The motion subspace (joint axis) of joint i, which moves about/along the unit
-//!    vector z_{i−1} through O_{i−1}: S_i = (z_{i−1}, ⁰p_{i−1} × z_{i−1}) for a revolute
-//!    joint (the velocity of the body-fixed point at O₀ for a unit rotation about that
-//!    axis) and S_i = (0, z_{i−1}) for a prismatic one.
+//!    vector e_i = ⁰R_i·u_i through the point a_i = ⁰p_i − ⁰R_i·ℓ_i (u_i the axis and ℓ_i
+//!    the lever from the axis to O_i, in frame {i}, as the [parent module](super)
+//!    defines them: e_i = z_{i−1} and a_i = O_{i−1} in standard DH, e_i = z_i and
+//!    a_i = O_i in modified DH, the frame's `axis` through O_i in the general model):
+//!    S_i = (e_i, a_i × e_i) for a revolute joint (the velocity of the body-fixed point
+//!    at O₀ for a unit rotation about that axis) and S_i = (0, e_i) for a prismatic one.
 //! 5. For each j: F_j = I^c_j·S_j, and for i ≤ j
 //!    M_ij = M_ji = S_iᵀ·F_j = ω_{S_i}·L_{F_j} + v_{S_i}·p_{F_j}.
 //!
 //! The cost is O(N²) (O(N) composite inertias plus N(N+1)/2 dot products), against the
 //! O(N²) RNEA calls of [`mass_matrix_rnea_columns`], which is kept as a cross-check.
 
-use super::{check_len, forward_kinematics, rnea::rnea, NumericError};
+use super::{check_len, joints, link_frames, rnea::rnea, NumericError};
 use crate::model::{JointKind, Model};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -59,9 +62,11 @@ impl SpatialInertia {
 }
 
 /// The mass matrix M(q) by the composite-rigid-body algorithm (see the
-/// [module documentation](self)). The result is exactly symmetric.
+/// [module documentation](self)), any convention, without the rotor inertias. The
+/// result is exactly symmetric.
 pub fn mass_matrix_crba(model: &Model, q: &[f64]) -> Result<DMatrix<f64>, NumericError> {
-    let frames = forward_kinematics(model, q)?;
+    let joints = joints(model, q)?;
+    let frames = link_frames(&joints);
     let n = model.dof();
 
     // Link spatial inertias about the base origin, in base coordinates.
@@ -89,25 +94,19 @@ pub fn mass_matrix_crba(model: &Model, q: &[f64]) -> Result<DMatrix<f64>, Numeri
         composite[i] = inertias[i].add(&composite[i + 1]);
     }
 
-    // Motion subspaces: joint i about/along z_{i−1} through O_{i−1} (frame i−1 is the
-    // base for the first joint).
-    let subspaces: Vec<(Vector3<f64>, Vector3<f64>)> = model
-        .links
+    // Motion subspaces: joint i about/along e_i through a_i.
+    let subspaces: Vec<(Vector3<f64>, Vector3<f64>)> = joints
         .iter()
-        .enumerate()
-        .map(|(i, link)| {
-            let (z, o) = if i == 0 {
-                (Vector3::z(), Vector3::zeros())
-            } else {
-                let t = &frames[i - 1];
-                (
-                    t.fixed_view::<3, 1>(0, 2).into_owned(),
-                    t.fixed_view::<3, 1>(0, 3).into_owned(),
-                )
-            };
-            match link.kind {
-                JointKind::Revolute => (z, o.cross(&z)),
-                JointKind::Prismatic => (Vector3::zeros(), z),
+        .zip(&frames)
+        .map(|(j, t)| {
+            let rot = t.fixed_view::<3, 3>(0, 0);
+            let e = rot * j.axis;
+            match j.kind {
+                JointKind::Revolute => {
+                    let a = t.fixed_view::<3, 1>(0, 3) - rot * j.lever;
+                    (e, a.cross(&e))
+                }
+                JointKind::Prismatic => (Vector3::zeros(), e),
             }
         })
         .collect();
@@ -127,8 +126,9 @@ pub fn mass_matrix_crba(model: &Model, q: &[f64]) -> Result<DMatrix<f64>, Numeri
 }
 
 /// The mass matrix assembled column by column from N RNEA calls: column j is
-/// τ(q, q̇ = 0, q̈ = e_j) without gravity. Slower than [`mass_matrix_crba`]; meant as an
-/// independent cross-check. Symmetric only up to rounding.
+/// τ(q, q̇ = 0, q̈ = e_j) without gravity (any convention, without the rotor inertias).
+/// Slower than [`mass_matrix_crba`]; meant as an independent cross-check. Symmetric
+/// only up to rounding.
 pub fn mass_matrix_rnea_columns(model: &Model, q: &[f64]) -> Result<DMatrix<f64>, NumericError> {
     check_len(model, "q", q)?;
     let n = model.dof();

@@ -1,47 +1,131 @@
 //! Recursive Newton–Euler inverse dynamics in link frames
-//! (Siciliano et al., *Robotics*, §7.5; Craig, *Introduction to Robotics*, §6.5).
+//! (Siciliano et al., *Robotics*, §7.5; Craig, *Introduction to Robotics*, §6.5;
+//! Featherstone, *Rigid Body Dynamics Algorithms*, §5.3).
 //!
-//! Notation, everything of link i expressed in its own frame {i}:
-//! R_i = ⁱ⁻¹R_i (rotation of the DH transform), z = (0, 0, 1) (the joint axis z_{i−1}
-//! in frame {i−1}; Rᵢᵀ·z is the same axis seen from frame {i}), r_i = ⁱr_{i−1,i} =
-//! R_iᵀ·ⁱ⁻¹p_i (from O_{i−1} to O_i), r_ci (from O_i to the centre of mass C_i), m_i, Ī_i
-//! (inertia about C_i).
+//! Notation, everything of link i expressed in its own frame {i} (see the
+//! [parent module](super) for how each convention gives these): R_i = ⁱ⁻¹R_i(q_i),
+//! p_i = ⁱ⁻¹p_i(q_i) (from O_{i−1} to O_i, in frame {i−1}), the unit joint axis u_i, the
+//! lever ℓ_i from a point A_i of the axis to O_i, s_i = p_i − R_i·ℓ_i (from O_{i−1} to
+//! A_i, in frame {i−1}), r_ci (from O_i to the centre of mass C_i), m_i, Ī_i (inertia
+//! about C_i). ω_i, ω̇_i are the angular velocity and acceleration of link i, v_i and
+//! p̈_i the velocity and acceleration of its origin O_i.
 //!
-//! **Forward recursion** (i = 1…N), started with ω₀ = ω̇₀ = 0 and the base "acceleration"
-//! p̈₀ = −g₀ (gravity enters as a fictitious upward acceleration of the base):
+//! **Forward recursion** (i = 1…N), started with ω₀ = ω̇₀ = v₀ = 0 and the base
+//! "acceleration" p̈₀ = −g₀ (gravity enters as a fictitious upward acceleration of the
+//! base):
 //!
-//! - revolute:
-//!   ω_i = R_iᵀ(ω_{i−1} + q̇_i·z),
-//!   ω̇_i = R_iᵀ(ω̇_{i−1} + q̈_i·z + q̇_i·ω_{i−1} × z),
-//!   p̈_i = R_iᵀ·p̈_{i−1} + ω̇_i × r_i + ω_i × (ω_i × r_i);
-//! - prismatic:
+//! - revolute (A_i is a point of both links, so it moves with link i−1; then O_i moves
+//!   with link i):
+//!   ω_i = R_iᵀ·ω_{i−1} + q̇_i·u_i,
+//!   ω̇_i = R_iᵀ·ω̇_{i−1} + q̈_i·u_i + ω_i × q̇_i·u_i,
+//!   v_i = R_iᵀ(v_{i−1} + ω_{i−1} × s_i) + ω_i × ℓ_i,
+//!   p̈_i = R_iᵀ(p̈_{i−1} + ω̇_{i−1} × s_i + ω_{i−1} × (ω_{i−1} × s_i))
+//!   + ω̇_i × ℓ_i + ω_i × (ω_i × ℓ_i);
+//! - prismatic (O_i slides along u_i relative to link i−1):
 //!   ω_i = R_iᵀ·ω_{i−1}, ω̇_i = R_iᵀ·ω̇_{i−1},
-//!   p̈_i = R_iᵀ(p̈_{i−1} + q̈_i·z) + 2·q̇_i·ω_i × (R_iᵀ·z) + ω̇_i × r_i + ω_i × (ω_i × r_i);
+//!   v_i = R_iᵀ(v_{i−1} + ω_{i−1} × p_i) + q̇_i·u_i,
+//!   p̈_i = R_iᵀ(p̈_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i))
+//!   + 2·ω_i × q̇_i·u_i + q̈_i·u_i;
 //! - centre of mass: p̈_ci = p̈_i + ω̇_i × r_ci + ω_i × (ω_i × r_ci).
 //!
-//! **Backward recursion** (i = N…1), with f_{N+1} = μ_{N+1} = 0; f_i and μ_i are the force
-//! and the moment (about O_{i−1}) that link i−1 exerts on link i, and R_{i+1}·f_{i+1},
-//! R_{i+1}·μ_{i+1} bring the next link's quantities into frame {i}:
+//! (In standard DH A_i = O_{i−1}, s_i = 0 and ℓ_i = ⁱr_{i−1,i}; in modified DH and the
+//! general model A_i = O_i, ℓ_i = 0 and s_i = p_i.)
+//!
+//! **Backward recursion** (i = N…1), with f_{N+1} = n_{N+1} = 0; f_i and n_i are the force
+//! and the moment about O_i that link i−1 exerts on link i, and R_{i+1}·f_{i+1},
+//! R_{i+1}·n_{i+1} bring the next link's quantities into frame {i}:
 //!
 //! - f_i = R_{i+1}·f_{i+1} + m_i·p̈_ci,
-//! - μ_i = −f_i × (r_i + r_ci) + R_{i+1}·μ_{i+1} + (R_{i+1}·f_{i+1}) × r_ci
+//! - n_i = R_{i+1}·n_{i+1} + p_{i+1} × (R_{i+1}·f_{i+1}) + r_ci × m_i·p̈_ci
 //!   + Ī_i·ω̇_i + ω_i × (Ī_i·ω_i).
 //!
-//! **Joint forces**: τ_i = μ_iᵀ(R_iᵀ·z) (revolute) or τ_i = f_iᵀ(R_iᵀ·z) (prismatic).
-//! Since μ_i is taken about O_{i−1}, which lies on the joint axis, this is the torque
-//! about the axis.
+//! **Joint forces**: τ_i = u_iᵀ(n_i + ℓ_i × f_i) (revolute: the moment about A_i, a point
+//! of the axis, along the axis) or τ_i = u_iᵀ·f_i (prismatic).
 
-use super::{check_len, link_transform, origin_offset_in_link, NumericError};
+use super::{check_len, joints, Joint, NumericError};
 use crate::model::{JointKind, Model};
 use alloc::vec;
 use alloc::vec::Vec;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
+
+/// The motion of link i, in frame {i}.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LinkMotion {
+    /// Angular velocity ω_i.
+    pub w: Vector3<f64>,
+    /// Angular acceleration ω̇_i.
+    pub wd: Vector3<f64>,
+    /// Velocity v_i of the origin O_i.
+    pub v: Vector3<f64>,
+    /// Acceleration p̈_i of the origin O_i (including the base's `base_acc`).
+    pub acc: Vector3<f64>,
+}
+
+/// The forward recursion of the [module documentation](self), from a base at rest
+/// with acceleration `base_acc` (−g₀ for gravity).
+pub(crate) fn forward_pass(
+    joints: &[Joint],
+    qd: &[f64],
+    qdd: &[f64],
+    base_acc: Vector3<f64>,
+) -> Vec<LinkMotion> {
+    let mut prev = LinkMotion {
+        w: Vector3::zeros(),
+        wd: Vector3::zeros(),
+        v: Vector3::zeros(),
+        acc: base_acc,
+    };
+    joints
+        .iter()
+        .zip(qd.iter().zip(qdd))
+        .map(|(j, (&qd, &qdd))| {
+            let rt = j.rot.transpose();
+            let u = j.axis;
+            let (w0, wd0) = (prev.w, prev.wd);
+            // A point at `s` (frame {i−1}) of link i−1: its velocity and acceleration.
+            let carried = |s: &Vector3<f64>| {
+                (
+                    prev.v + w0.cross(s),
+                    prev.acc + wd0.cross(s) + w0.cross(&w0.cross(s)),
+                )
+            };
+            let next = match j.kind {
+                JointKind::Revolute => {
+                    let (va, aa) = carried(&(j.pos - j.rot * j.lever));
+                    let w = rt * w0 + qd * u;
+                    let wd = rt * wd0 + qdd * u + w.cross(&(qd * u));
+                    let l = &j.lever;
+                    LinkMotion {
+                        w,
+                        wd,
+                        v: rt * va + w.cross(l),
+                        acc: rt * aa + wd.cross(l) + w.cross(&w.cross(l)),
+                    }
+                }
+                JointKind::Prismatic => {
+                    let (vp, ap) = carried(&j.pos);
+                    let w = rt * w0;
+                    LinkMotion {
+                        w,
+                        wd: rt * wd0,
+                        v: rt * vp + qd * u,
+                        acc: rt * ap + 2.0 * w.cross(&(qd * u)) + qdd * u,
+                    }
+                }
+            };
+            prev = next;
+            next
+        })
+        .collect()
+}
 
 /// Recursive Newton–Euler: the joint forces τ for joint positions `q`, velocities `qd`
-/// and accelerations `qdd`, with the gravitational acceleration `gravity` (base frame)
-/// given explicitly (pass `[0.0; 3]` for none, `model.gravity` for the model's own).
+/// and accelerations `qdd`, with the gravitational acceleration `gravity` in the base
+/// frame {0} given explicitly (pass `[0.0; 3]` for none,
+/// [`base_gravity(model)`](super::base_gravity) for the model's own). No rotor inertia
+/// or friction (see [`inverse_dynamics`](super::inverse_dynamics)).
 ///
-/// See the [module documentation](self) for the formulas.
+/// Any convention; see the [module documentation](self) for the formulas.
 pub fn rnea(
     model: &Model,
     q: &[f64],
@@ -49,76 +133,38 @@ pub fn rnea(
     qdd: &[f64],
     gravity: [f64; 3],
 ) -> Result<Vec<f64>, NumericError> {
-    check_len(model, "q", q)?;
+    let joints = joints(model, q)?;
     check_len(model, "qd", qd)?;
     check_len(model, "qdd", qdd)?;
     let n = model.dof();
-    let z = Vector3::z();
-
-    // Per-link kinematic data kept for the backward pass.
-    let mut rots: Vec<Matrix3<f64>> = Vec::with_capacity(n);
-    let mut offsets: Vec<Vector3<f64>> = Vec::with_capacity(n);
-    let mut omegas: Vec<Vector3<f64>> = Vec::with_capacity(n);
-    let mut omega_dots: Vec<Vector3<f64>> = Vec::with_capacity(n);
-    let mut acc_coms: Vec<Vector3<f64>> = Vec::with_capacity(n);
-
-    let mut w = Vector3::zeros();
-    let mut wd = Vector3::zeros();
-    let mut acc = -Vector3::from(gravity);
-
-    for (i, link) in model.links.iter().enumerate() {
-        let (rot, _) = link_transform(link, q[i]);
-        let rt = rot.transpose();
-        let r = origin_offset_in_link(link, q[i]);
-        match link.kind {
-            JointKind::Revolute => {
-                let w_new = rt * (w + qd[i] * z);
-                wd = rt * (wd + qdd[i] * z + qd[i] * w.cross(&z));
-                w = w_new;
-                acc = rt * acc + wd.cross(&r) + w.cross(&w.cross(&r));
-            }
-            JointKind::Prismatic => {
-                w = rt * w;
-                wd = rt * wd;
-                acc = rt * (acc + qdd[i] * z)
-                    + 2.0 * qd[i] * w.cross(&(rt * z))
-                    + wd.cross(&r)
-                    + w.cross(&w.cross(&r));
-            }
-        }
-        let rc = Vector3::from(link.com);
-        let acc_c = acc + wd.cross(&rc) + w.cross(&w.cross(&rc));
-        rots.push(rot);
-        offsets.push(r);
-        omegas.push(w);
-        omega_dots.push(wd);
-        acc_coms.push(acc_c);
-    }
+    let motion = forward_pass(&joints, qd, qdd, -Vector3::from(gravity));
 
     let mut tau = vec![0.0; n];
-    // Force and moment of link i+1 on link i... carried as the next link's f, μ
-    // already rotated into the current frame.
+    // What link i exerts on link i+1 (f_{i+1}, and n_{i+1} about O_{i+1}), rotated into
+    // frame {i}, and p_{i+1} (from O_i to O_{i+1}); zero past the tip.
     let mut f_next = Vector3::zeros();
-    let mut mu_next = Vector3::zeros();
+    let mut n_next = Vector3::zeros();
+    let mut p_next = Vector3::zeros();
     for i in (0..n).rev() {
-        let link = &model.links[i];
+        let (link, j, m) = (&model.links[i], &joints[i], &motion[i]);
         let rc = Vector3::from(link.com);
         let inertia = link.inertia_matrix();
-        let (w, wd) = (omegas[i], omega_dots[i]);
-        let f = f_next + link.mass * acc_coms[i];
-        let mu = -f.cross(&(offsets[i] + rc))
-            + mu_next
-            + f_next.cross(&rc)
-            + inertia * wd
-            + w.cross(&(inertia * w));
-        let axis = rots[i].transpose() * z;
-        tau[i] = match link.kind {
-            JointKind::Revolute => mu.dot(&axis),
-            JointKind::Prismatic => f.dot(&axis),
+        let acc_c = m.acc + m.wd.cross(&rc) + m.w.cross(&m.w.cross(&rc));
+        let force = link.mass * acc_c;
+        let f = f_next + force;
+        let moment = n_next
+            + p_next.cross(&f_next)
+            + rc.cross(&force)
+            + inertia * m.wd
+            + m.w.cross(&(inertia * m.w));
+        tau[i] = match j.kind {
+            JointKind::Revolute => j.axis.dot(&(moment + j.lever.cross(&f))),
+            JointKind::Prismatic => j.axis.dot(&f),
         };
-        // Into frame {i−1} for the next step: R_i·f_i, R_i·μ_i.
-        f_next = rots[i] * f;
-        mu_next = rots[i] * mu;
+        // Into frame {i−1} for the next step: R_i·f_i, R_i·n_i.
+        f_next = j.rot * f;
+        n_next = j.rot * moment;
+        p_next = j.pos;
     }
     Ok(tau)
 }
