@@ -36,14 +36,31 @@ pub struct LinkMotion {
 
 type M3 = [[Poly; 3]; 3];
 
-fn rotation_modified(j: &JointPolys, l: &Layout) -> M3 {
+/// Modified DH: ⁱ⁻¹R_i = Rot_x(α_{i−1}) Rot_z(θ_i) and ⁱ⁻¹p_i = (a_{i−1}, −d_i sin α_{i−1},
+/// d_i cos α_{i−1}); a general joint: P_R Rot_z(θ_i) and P_p + d_i P_R z.
+fn transform_modified(j: &JointPolys, l: &Layout) -> (M3, V3) {
     let (ct, st, ca, sa) = (&j.cos_theta, &j.sin_theta, &j.cos_alpha, &j.sin_alpha);
     let neg = |p: Poly| l.zero() - p;
-    [
+    if let Some(p) = &j.placement {
+        let rz: M3 = [
+            [ct.clone(), neg(st.clone()), l.zero()],
+            [st.clone(), ct.clone(), l.zero()],
+            [l.zero(), l.zero(), l.one()],
+        ];
+        let offset = std::array::from_fn(|k| l.reduce(&(&p.trans[k] + &(&j.d * &p.rot[k][2]))));
+        return (mat_mul(&p.rot, &rz, l), offset);
+    }
+    let r = [
         [ct.clone(), neg(st.clone()), l.zero()],
         [st * ca, ct * ca, neg(sa.clone())],
         [st * sa, ct * sa, ca.clone()],
-    ]
+    ];
+    let offset = [
+        j.a.clone(),
+        l.zero() - &j.d * &j.sin_alpha,
+        &j.d * &j.cos_alpha,
+    ];
+    (r, offset)
 }
 
 fn rotation(j: &JointPolys, l: &Layout) -> M3 {
@@ -93,7 +110,7 @@ pub fn moving_frames(
 ) -> Vec<LinkMotion> {
     match convention {
         Convention::Standard => moving_frames_standard(layout, joints),
-        Convention::Modified => moving_frames_modified(layout, joints),
+        Convention::Modified | Convention::General => moving_frames_modified(layout, joints),
     }
 }
 
@@ -108,13 +125,8 @@ fn moving_frames_modified(l: &Layout, joints: &[JointPolys]) -> Vec<LinkMotion> 
     let mut p: V3 = [l.zero(), l.zero(), l.zero()];
     let mut out = Vec::new();
     for (i, j) in joints.iter().enumerate() {
-        let r = rotation_modified(j, l);
+        let (r, offset) = transform_modified(j, l);
         let qd = l.var(l.qd(i));
-        let offset: V3 = [
-            j.a.clone(),
-            l.zero() - &j.d * &j.sin_alpha,
-            &j.d * &j.cos_alpha,
-        ];
         let v_in = add(&v, &cross(&omega, &offset));
         let mut w_new = mul_t(&r, &omega, l);
         let mut v_new = mul_t(&r, &v_in, l);

@@ -13,6 +13,7 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod newton_euler;
 pub mod optimize;
+pub mod placement;
 pub mod readable;
 pub mod regroup;
 pub mod ring;

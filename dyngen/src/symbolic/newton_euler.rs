@@ -715,7 +715,7 @@ impl Backward<'_, '_, '_> {
                     self.cross_into(&mut n, &r, &fr);
                 }
             }
-            Convention::Modified => {
+            Convention::Modified | Convention::General => {
                 if has_child {
                     let cf = self.rot_carried(i + 1, lambda, false);
                     let cn = self.rot_carried(i + 1, lambda, true);
@@ -837,7 +837,7 @@ fn taus(ne: &mut Ne, links: &[Link], convention: Convention) -> Vec<Id> {
                 }
                 acc
             }
-            Convention::Modified => {
+            Convention::Modified | Convention::General => {
                 let w = bw.wrench(i, &unit);
                 match kind {
                     JointKind::Revolute => w.1[2],
@@ -942,12 +942,14 @@ fn forward(
         let rates = joint_rates(ne, i, terms);
         let (r, offset) = match convention {
             Convention::Standard => standard_transform(ne, &dh),
-            Convention::Modified => modified_transform(ne, &dh),
+            Convention::Modified | Convention::General => modified_transform(ne, &dh),
         };
         let revolute = j.kind == JointKind::Revolute;
         motion = match convention {
             Convention::Standard => standard_motion(ne, &motion, &r, &offset, &rates, revolute),
-            Convention::Modified => modified_motion(ne, &motion, &r, &offset, &rates, revolute),
+            Convention::Modified | Convention::General => {
+                modified_motion(ne, &motion, &r, &offset, &rates, revolute)
+            }
         };
         let (force, moment) = link_wrench(ne, j, &motion);
         let rotor = rotor_torque(ne, j, &rates.qdd);
@@ -1000,6 +1002,8 @@ struct DhTerms {
     a: G,
     /// d_i (with q_i for a prismatic joint).
     d: G,
+    /// A general joint's placement (P_R, P_p).
+    placement: Option<([[G; 3]; 3], GV)>,
 }
 
 /// Joint `j`'s θ, α, a and d as graded values.
@@ -1011,6 +1015,11 @@ fn dh_parameters(ne: &mut Ne, j: &JointPolys) -> DhTerms {
         sin_alpha: ne.lift(&j.sin_alpha),
         a: ne.lift(&j.a),
         d: ne.lift(&j.d),
+        placement: j.placement.as_ref().map(|p| {
+            let rot = std::array::from_fn(|i| std::array::from_fn(|k| ne.lift(&p.rot[i][k])));
+            let trans = std::array::from_fn(|k| ne.lift(&p.trans[k]));
+            (rot, trans)
+        }),
     }
 }
 
@@ -1055,6 +1064,7 @@ fn standard_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
         sin_alpha: sa,
         a,
         d,
+        ..
     } = dh;
     let stca = ne.gmul(st, ca);
     let stsa = ne.gmul(st, sa);
@@ -1071,7 +1081,7 @@ fn standard_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
 }
 
 /// Modified DH: ⁱ⁻¹R_i = Rot_x(α) Rot_z(θ) and ⁱ⁻¹p_i = (a_i, −d_i sin α_i,
-/// d_i cos α_i) in frame i − 1.
+/// d_i cos α_i) in frame i − 1; a general joint: P_R Rot_z(θ) and P_p + d_i P_R z.
 fn modified_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
     let DhTerms {
         cos_theta: ct,
@@ -1080,7 +1090,11 @@ fn modified_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
         sin_alpha: sa,
         a,
         d,
+        placement,
     } = dh;
+    if let Some((rot, trans)) = placement {
+        return placed_transform(ne, ct, st, d, rot, trans);
+    }
     let stca = ne.gmul(st, ca);
     let ctca = ne.gmul(ct, ca);
     let stsa = ne.gmul(st, sa);
@@ -1093,6 +1107,32 @@ fn modified_transform(ne: &mut Ne, dh: &DhTerms) -> ([[G; 3]; 3], GV) {
     let dsa = ne.gmul(d, sa);
     let dca = ne.gmul(d, ca);
     (r, [a.clone(), negated(ne, &dsa), dca])
+}
+
+/// A general joint: ⁱ⁻¹R_i = P_R Rot_z(θ), whose columns are (cθ P₀ + sθ P₁,
+/// cθ P₁ − sθ P₀, P₂), and ⁱ⁻¹p_i = P_p + d_i P₂.
+fn placed_transform(
+    ne: &mut Ne,
+    ct: &G,
+    st: &G,
+    d: &G,
+    rot: &[[G; 3]; 3],
+    trans: &GV,
+) -> ([[G; 3]; 3], GV) {
+    let mut r: [[G; 3]; 3] = Default::default();
+    let mut offset: GV = Default::default();
+    for i in 0..3 {
+        let a = ne.gmul(ct, &rot[i][0]);
+        let b = ne.gmul(st, &rot[i][1]);
+        r[i][0] = ne.gadd(&a, &b);
+        let a = ne.gmul(ct, &rot[i][1]);
+        let b = ne.gmul(st, &rot[i][0]);
+        r[i][1] = ne.gsub(&a, &b);
+        r[i][2] = rot[i][2].clone();
+        let t = ne.gmul(d, &rot[i][2]);
+        offset[i] = ne.gadd(&trans[i], &t);
+    }
+    (r, offset)
 }
 
 /// The unit joint axis z = (0, 0, 1).

@@ -6,10 +6,11 @@
 //! exactly. Only an angle with a parameter in it gets a (sin, cos) pair of tail
 //! variables, evaluated numerically in `coefficients()`.
 
+use super::placement::{self, Placement, M3};
 use super::ring::{Layout, Poly, V3};
 use super::spec::{Elementary, Expr, Ratio, RobotSpec};
 use super::DeriveError;
-use crate::model::JointKind;
+use crate::model::{Convention, JointKind};
 
 /// A tail variable: a physical parameter of the model, π, or sin/cos of a constant angle.
 /// What a tail variable of stage 1 stands for.
@@ -53,6 +54,10 @@ pub struct JointPolys {
     pub coulomb: Option<Poly>,
     /// G² J_m, when modelled.
     pub rotor: Option<Poly>,
+    /// A general joint's placement, which the recursions use instead of α_i and a_i
+    /// (and which makes frame i the link frame turned by the axis alignment, see
+    /// [`placement`](super::placement)).
+    pub placement: Option<Placement>,
 }
 
 /// Stage 1: layout, what its tail variables mean, the lowered joints and gravity.
@@ -65,7 +70,8 @@ pub struct Setup {
     pub joints: Vec<JointPolys>,
     /// g₀ in frame {0}: R_baseᵀ g₀(world).
     pub gravity: V3,
-    /// Standard or modified DH.
+    /// The recursion: standard DH, or modified DH, which general joints use too (with
+    /// their [`JointPolys::placement`]).
     pub convention: crate::model::Convention,
 }
 
@@ -198,19 +204,32 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
     let names: Vec<String> = b.tail.iter().map(tail_var_name).collect();
     let layout = Layout::new(&kinds, &names, &b.pairs, "s1");
     let tail = b.tail;
+    let general = spec.convention == Convention::General;
     let joints = spec
         .joints
         .iter()
         .enumerate()
-        .map(|(i, j)| lower_joint(&layout, &tail, i, j))
+        .map(|(i, j)| {
+            if general {
+                let previous = i.checked_sub(1).map(|k| spec.joints[k].axis);
+                lower_general(&layout, &tail, i, j, previous)
+            } else {
+                lower_joint(&layout, &tail, i, j)
+            }
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let gravity = base_gravity(&layout, &tail, spec)?;
+    let convention = if general {
+        Convention::Modified
+    } else {
+        spec.convention
+    };
     Ok(Setup {
         layout,
         tail,
         joints,
         gravity,
-        convention: spec.convention,
+        convention,
     })
 }
 
@@ -239,6 +258,12 @@ fn register_tail(spec: &RobotSpec) -> Builder {
         }
         b.angle(&j.alpha);
         b.value(&j.a);
+        for t in &j.origin {
+            match t {
+                Elementary::RotX(e) | Elementary::RotY(e) | Elementary::RotZ(e) => b.angle(e),
+                Elementary::Trans(v) => v.iter().for_each(|e| b.value(e)),
+            }
+        }
         b.value(&j.mass);
         j.com
             .iter()
@@ -318,7 +343,96 @@ fn lower_joint(
         viscous: opt(&j.viscous)?,
         coulomb: opt(&j.coulomb)?,
         rotor: opt(&j.rotor)?,
+        placement: None,
     })
+}
+
+/// A general joint `i` (see [`placement`](super::placement)): θ_i = q_i or d_i = q_i,
+/// its placement A_{i−1}ᵀ O_i A_i in the previous engine frame (`previous` is joint
+/// i − 1's axis), and its link's centre of mass and inertia turned into its engine
+/// frame.
+fn lower_general(
+    layout: &Layout,
+    tail: &[TailVar],
+    i: usize,
+    j: &super::spec::JointSpec,
+    previous: Option<[f64; 3]>,
+) -> Result<JointPolys, DeriveError> {
+    let lower = |e: &Expr| lower(layout, tail, e);
+    let (zero, one) = (layout.zero(), layout.one());
+    let (cos_theta, sin_theta, d) = match j.kind {
+        JointKind::Revolute => (
+            layout.var(layout.c(i)),
+            layout.var(layout.s(i)),
+            zero.clone(),
+        ),
+        JointKind::Prismatic => (one.clone(), zero.clone(), layout.var(layout.q(i))),
+    };
+    let align = placement::alignment(j.axis);
+    let mut chain = previous
+        .map(|u| placement::inverse(&placement::alignment(u)))
+        .unwrap_or_default();
+    chain.extend(j.origin.iter().cloned());
+    chain.extend(align.iter().cloned());
+    let (rot, trans) = transform(layout, tail, &chain)?;
+    let (a, _) = transform(layout, tail, &align)?;
+    let com = [lower(&j.com[0])?, lower(&j.com[1])?, lower(&j.com[2])?];
+    let inertia = [
+        lower(&j.inertia[0])?,
+        lower(&j.inertia[1])?,
+        lower(&j.inertia[2])?,
+        lower(&j.inertia[3])?,
+        lower(&j.inertia[4])?,
+        lower(&j.inertia[5])?,
+    ];
+    let (com, inertia) = placement::turn_inertial(layout, &a, &com, &inertia);
+    let opt = |e: &Option<Expr>| e.as_ref().map(&lower).transpose();
+    Ok(JointPolys {
+        kind: j.kind,
+        cos_theta,
+        sin_theta,
+        d,
+        a: zero.clone(),
+        cos_alpha: one,
+        sin_alpha: zero,
+        mass: lower(&j.mass)?,
+        com,
+        inertia,
+        viscous: opt(&j.viscous)?,
+        coulomb: opt(&j.coulomb)?,
+        rotor: opt(&j.rotor)?,
+        placement: Some(Placement { rot, trans }),
+    })
+}
+
+/// A product of elementary transforms, left to right, as its rotation and translation.
+fn transform(
+    layout: &Layout,
+    tail: &[TailVar],
+    ts: &[Elementary],
+) -> Result<(M3, V3), DeriveError> {
+    let mut r = placement::identity(layout);
+    let mut p: V3 = [layout.zero(), layout.zero(), layout.zero()];
+    for t in ts {
+        let (axis, e) = match t {
+            Elementary::RotX(e) => (0, e),
+            Elementary::RotY(e) => (1, e),
+            Elementary::RotZ(e) => (2, e),
+            Elementary::Trans(v) => {
+                let v = [
+                    lower(layout, tail, &v[0])?,
+                    lower(layout, tail, &v[1])?,
+                    lower(layout, tail, &v[2])?,
+                ];
+                let step = placement::mat_vec(layout, &r, &v);
+                p = std::array::from_fn(|k| layout.reduce(&(&p[k] + &step[k])));
+                continue;
+            }
+        };
+        let (c, s) = trig_of(layout, tail, e);
+        r = placement::mat_mul(layout, &r, &elementary_rotation(layout, axis, c, s));
+    }
+    Ok((r, p))
 }
 
 /// g₀ in frame {0}: R_baseᵀ g₀(world), through the base's rotations.
@@ -328,7 +442,14 @@ fn base_gravity(layout: &Layout, tail: &[TailVar], spec: &RobotSpec) -> Result<V
         lower(layout, tail, &spec.gravity[1])?,
         lower(layout, tail, &spec.gravity[2])?,
     ];
-    let r = base_rotation(layout, tail, &spec.base);
+    // R_base: the base's rotations (its translations do not turn gravity).
+    let rotations: Vec<Elementary> = spec
+        .base
+        .iter()
+        .filter(|t| !matches!(t, Elementary::Trans(_)))
+        .cloned()
+        .collect();
+    let (r, _) = transform(layout, tail, &rotations)?;
     // g in frame {0} = R_baseᵀ g(world).
     let col = |k: usize| {
         layout.reduce(
@@ -336,36 +457,6 @@ fn base_gravity(layout: &Layout, tail: &[TailVar], spec: &RobotSpec) -> Result<V
         )
     };
     Ok([col(0), col(1), col(2)])
-}
-
-/// R_base = Π of the base's rotations (translations do not turn gravity).
-fn base_rotation(layout: &Layout, tail: &[TailVar], base: &[Elementary]) -> [[Poly; 3]; 3] {
-    let one = layout.one();
-    let zero = layout.zero();
-    let mut r: [[Poly; 3]; 3] = [
-        [one.clone(), zero.clone(), zero.clone()],
-        [zero.clone(), one.clone(), zero.clone()],
-        [zero.clone(), zero.clone(), one.clone()],
-    ];
-    for t in base {
-        let (axis, e) = match t {
-            Elementary::RotX(e) => (0, e),
-            Elementary::RotY(e) => (1, e),
-            Elementary::RotZ(e) => (2, e),
-            Elementary::Trans(_) => continue,
-        };
-        let (c, s) = trig_of(layout, tail, e);
-        let e3 = elementary_rotation(layout, axis, c, s);
-        let prod = |i: usize, k: usize| {
-            &(&(&r[i][0] * &e3[0][k]) + &(&r[i][1] * &e3[1][k])) + &(&r[i][2] * &e3[2][k])
-        };
-        r = [
-            [prod(0, 0), prod(0, 1), prod(0, 2)],
-            [prod(1, 0), prod(1, 1), prod(1, 2)],
-            [prod(2, 0), prod(2, 1), prod(2, 2)],
-        ];
-    }
-    r
 }
 
 /// Rot_x, Rot_y or Rot_z (axis 0, 1, 2) of the angle with cosine `c` and sine `s`.

@@ -1,7 +1,7 @@
 //! The robot description as plain data: what the `dynamics!` parser produces and the
 //! derivation consumes. No spans, no syntax: [`super::ast`] keeps those for errors.
 
-use crate::model::{Convention, JointKind};
+use crate::model::{Convention, JointKind, JointLimits};
 
 /// An exact rational number `num/den` (den > 0, in lowest terms).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -455,6 +455,15 @@ pub struct JointSpec {
     pub coulomb: Option<Expr>,
     /// Reflected rotor inertia G² J_m added to M_ii, when modelled.
     pub rotor: Option<Expr>,
+    /// [`Convention::General`] only: the joint frame at q = 0 in the previous link's
+    /// frame, a product of elementary transforms, left to right (empty for DH rows).
+    pub origin: Vec<Elementary>,
+    /// [`Convention::General`] only: the unit joint axis u in the link frame, about or
+    /// along which the joint moves (z for DH rows).
+    pub axis: [f64; 3],
+    /// Position, velocity and effort limits (unlimited unless the description gives
+    /// them).
+    pub limits: JointLimits,
 }
 
 /// An elementary rigid transform, for the base and the tool.
@@ -485,6 +494,9 @@ pub struct RobotSpec {
     pub base: Vec<Elementary>,
     /// Tool (flange to tool point) transform.
     pub tool: Vec<Elementary>,
+    /// Default values of parameters (a URDF file's inertial data); the parameter struct
+    /// implements `Default` with them when every parameter has one.
+    pub defaults: Vec<(String, f64)>,
 }
 
 impl RobotSpec {
@@ -508,19 +520,26 @@ impl RobotSpec {
             {
                 e.for_each_param(&mut push);
             }
+            elementary_params(&j.origin, &mut push);
         }
         for e in &self.gravity {
             e.for_each_param(&mut push);
         }
-        for t in self.base.iter().chain(&self.tool) {
-            match t {
-                Elementary::RotX(e) | Elementary::RotY(e) | Elementary::RotZ(e) => {
-                    e.for_each_param(&mut push)
-                }
-                Elementary::Trans(v) => v.iter().for_each(|e| e.for_each_param(&mut push)),
-            }
-        }
+        elementary_params(&self.base, &mut push);
+        elementary_params(&self.tool, &mut push);
         out
+    }
+}
+
+/// Every parameter name in a list of elementary transforms, in order.
+fn elementary_params<'a>(ts: &'a [Elementary], push: &mut impl FnMut(&'a str)) {
+    for t in ts {
+        match t {
+            Elementary::RotX(e) | Elementary::RotY(e) | Elementary::RotZ(e) => {
+                e.for_each_param(push)
+            }
+            Elementary::Trans(v) => v.iter().for_each(|e| e.for_each_param(push)),
+        }
     }
 }
 

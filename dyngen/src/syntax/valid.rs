@@ -101,6 +101,7 @@ pub fn validate(robot: &Robot) -> syn::Result<Validated> {
             convention,
             base,
             tool,
+            defaults: Vec::new(),
         },
         limits,
     })
@@ -176,5 +177,8 @@ fn joint_spec(kind: JointKind, row: joints::Row, link: links::Inertial) -> Joint
         viscous,
         coulomb,
         rotor,
+        origin: Vec::new(),
+        axis: [0.0, 0.0, 1.0],
+        limits: crate::model::JointLimits::UNLIMITED,
     }
 }

@@ -16,6 +16,7 @@ pub(super) fn function(d: &Derivation, params: &proc_macro2::Ident) -> TokenStre
     let convention = match d.spec.convention {
         crate::model::Convention::Standard => quote!(::dyngen::Convention::Standard),
         crate::model::Convention::Modified => quote!(::dyngen::Convention::Modified),
+        crate::model::Convention::General => quote!(::dyngen::Convention::General),
     };
     let grav: Vec<TokenStream> = d.spec.gravity.iter().map(expr_tokens).collect();
     quote! {
@@ -55,13 +56,33 @@ fn links(d: &Derivation) -> Vec<TokenStream> {
             let com: Vec<TokenStream> = j.com.iter().map(expr_tokens).collect();
             let inertia: Vec<TokenStream> = j.inertia.iter().map(expr_tokens).collect();
             let (fv, fc, jr) = (opt(&j.viscous), opt(&j.coulomb), opt(&j.rotor));
+            let origin = transforms(&j.origin);
+            let axis = j.axis.map(Literal::f64_suffixed);
+            let limits = limits(&j.limits);
             quote!(::dyngen::Link {
                 kind: #kind, theta: #th, d: #dd, a: #aa, alpha: #al, mass: #m,
                 com: [#(#com),*], inertia: [#(#inertia),*],
                 viscous: #fv, coulomb: #fc, rotor_inertia: #jr,
+                origin: #origin, axis: [#(#axis),*], limits: #limits,
             })
         })
         .collect()
+}
+
+/// `::dyngen::JointLimits { .. }` (infinite bounds as `f64::INFINITY`).
+fn limits(l: &crate::model::JointLimits) -> TokenStream {
+    let f = |x: f64| {
+        if x == f64::INFINITY {
+            quote!(f64::INFINITY)
+        } else if x == f64::NEG_INFINITY {
+            quote!(f64::NEG_INFINITY)
+        } else {
+            let l = Literal::f64_suffixed(x);
+            quote!(#l)
+        }
+    };
+    let (lo, up, v, e) = (f(l.lower), f(l.upper), f(l.velocity), f(l.effort));
+    quote!(::dyngen::JointLimits { lower: #lo, upper: #up, velocity: #v, effort: #e })
 }
 
 /// A base or tool transform as `::dyngen::compose(&[…])` of its elementary motions.

@@ -209,7 +209,7 @@ impl Crb<'_, '_> {
                 let r = self.offset[i].clone();
                 self.shifted(Src::Base(i), &r, lambda)
             }
-            Convention::Modified => {
+            Convention::Modified | Convention::General => {
                 let mut b = self.own_at(i, lambda);
                 if i + 1 < self.own.len() {
                     let p = self.offset[i + 1].clone();
@@ -229,7 +229,7 @@ impl Crb<'_, '_> {
 fn axis(convention: Convention, r: &[[Id; 3]; 3]) -> [Id; 3] {
     match convention {
         Convention::Standard => r[2],
-        Convention::Modified => [ZERO, ZERO, ONE],
+        Convention::Modified | Convention::General => [ZERO, ZERO, ONE],
     }
 }
 
@@ -296,7 +296,7 @@ impl Column<'_, '_, '_> {
             // Standard DH: + r_k × f_k (to O_{k−1}); modified: + p_{k+1} × f_k.
             let offset = match conv {
                 Convention::Standard => &self.crb.offset[k],
-                Convention::Modified => &self.crb.offset[k + 1],
+                Convention::Modified | Convention::General => &self.crb.offset[k + 1],
             };
             for (rho, rv) in by_monomial(offset) {
                 let fr = if rho.iter().all(|e| *e == 0) {
