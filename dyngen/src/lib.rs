@@ -4,7 +4,8 @@
 //! numeric robot [`model`], the numeric reference algorithms in [`numeric`] and the
 //! small [`Dynamics`] trait that generated code implements. The build-time part
 //! (feature `symbolic`) is the engine behind `dyngen_macros::dynamics!`; a user's
-//! binary never links it.
+//! binary never links it. With feature `parser`, `urdf` reads a robot's serial chain
+//! out of a URDF file.
 //!
 //! Without the default feature `std` the runtime is `#![no_std]` (with `libm` for the
 //! floating-point functions, and `alloc` for [`Model`] and [`numeric`]); so is the
@@ -38,6 +39,8 @@ pub mod symbolic;
 #[cfg(feature = "parser")]
 pub mod syntax;
 pub mod trig;
+#[cfg(feature = "parser")]
+pub mod urdf;
 
 pub use dynamics::Dynamics;
 pub use linalg::NotPositiveDefinite;
