@@ -6,8 +6,11 @@
 //!
 //! ```text
 //! dyngen FILE [--format text|latex|markdown] [--show LIST] [--entry NAME]... [-o OUT]
-//!        [--emit-rs OUT.rs]
+//!        [--emit-rs OUT.rs] [--last-joint NAME]
 //! ```
+//!
+//! FILE is a description, or a URDF file (`.urdf`): then the robot is
+//! `robot <Stem> { urdf: "FILE" }` (with `last_joint` from `--last-joint`).
 //!
 //! Symbolica prints its licence banner (on standard output) when the derivation
 //! starts; it is left as it is. `-o FILE` writes the report itself to a file.
@@ -21,7 +24,8 @@ const USAGE: &str = "\
 usage: dyngen FILE [options]
 
 Reads a robot description (the contents of `dynamics! { ... }`, e.g. `robot Name { ... }`),
-derives its closed-form dynamics and prints them.
+or a URDF file (FILE ending in .urdf), derives its closed-form dynamics and prints them.
+A description's `urdf: \"..\"` path is relative to the description file's directory.
 
 options:
   --format text|latex|markdown  output format (default: text)
@@ -35,6 +39,7 @@ options:
   --emit-rs OUT.rs              write a standalone Rust file with the items the macro
                                 emits (builds with the dyngen runtime alone, no Symbolica);
                                 with it, nothing is printed unless --show or --entry asks
+  --last-joint NAME             with a URDF file: the chain's last moving joint
   -h, --help                    this text
   -V, --version                 the version
 ";
@@ -49,6 +54,7 @@ struct Args {
     emit_rs: Option<String>,
     output: Option<String>,
     physical: bool,
+    last_joint: Option<String>,
 }
 
 fn parse_args(args: impl Iterator<Item = String>) -> Result<Option<Args>, String> {
@@ -89,6 +95,7 @@ fn parse_args(args: impl Iterator<Item = String>) -> Result<Option<Args>, String
             "--entry" => out.entries.push(value("--entry")?),
             "--emit-rs" => out.emit_rs = Some(value("--emit-rs")?),
             "--physical" => out.physical = true,
+            "--last-joint" => out.last_joint = Some(value("--last-joint")?),
             "-o" | "--output" => out.output = Some(value("--output")?),
             s if s.starts_with('-') && s != "-" => return Err(format!("unknown option `{s}`")),
             _ => {
@@ -137,7 +144,16 @@ fn run(args: &Args) -> Result<(), String> {
     } else {
         std::fs::read_to_string(path).map_err(|e| format!("error: cannot read `{path}`: {e}"))?
     };
-    let desc = dyngen::syntax::parse_str(&text).map_err(|e| located(path, &text, &e))?;
+    let dir = std::path::Path::new(path)
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let text = if path.ends_with(".urdf") {
+        urdf_description(path, args.last_joint.as_deref())?
+    } else {
+        text
+    };
+    let desc = dyngen::syntax::parse_str_in(&text, dir).map_err(|e| located(path, &text, &e))?;
     let default = dyngen::symbolic::Budget::default();
     let budget = dyngen::symbolic::Budget {
         max_terms: desc.limits.terms.unwrap_or(default.max_terms),
@@ -185,6 +201,32 @@ fn run(args: &Args) -> Result<(), String> {
 }
 
 /// Every error as `error: FILE:LINE:COLUMN: message`, with the line and a caret.
+/// `robot <Stem> { urdf: "<file>", last_joint: "<name>" }` for a URDF file given
+/// directly: the model is named after the file's stem in CamelCase.
+fn urdf_description(path: &str, last_joint: Option<&str>) -> Result<String, String> {
+    let p = std::path::Path::new(path);
+    let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("Robot");
+    let mut name: String = stem
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(|w| {
+            let mut cs = w.chars();
+            cs.next()
+                .map(|c| c.to_ascii_uppercase().to_string() + cs.as_str())
+                .unwrap_or_default()
+        })
+        .collect();
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        name.insert_str(0, "Robot");
+    }
+    let file = p.file_name().and_then(|s| s.to_str()).unwrap_or(path);
+    let quote = |s: &str| format!("{s:?}");
+    let last = last_joint
+        .map(|j| format!(", last_joint: {}", quote(j)))
+        .unwrap_or_default();
+    Ok(format!("robot {name} {{ urdf: {}{last} }}", quote(file)))
+}
+
 fn located(path: &str, text: &str, errors: &dyngen::syntax::Errors) -> String {
     let lines: Vec<&str> = text.lines().collect();
     let mut out = String::new();

@@ -37,7 +37,7 @@ pub fn expand(robot: &Robot, v: &Validated) -> syn::Result<TokenStream> {
                             start.elapsed().as_secs_f64()
                         );
                     }
-                    return Ok(respan(ts, &names));
+                    return Ok(with_files(respan(ts, &names), v));
                 }
                 Err(e) => Some(format!("its tokens do not parse ({e})")),
             },
@@ -100,7 +100,21 @@ pub fn expand(robot: &Robot, v: &Validated) -> syn::Result<TokenStream> {
             );
         }
     }
-    Ok(out)
+    Ok(with_files(out, v))
+}
+
+/// The expansion with an `include_bytes!` of every file the description read, so that
+/// Cargo rebuilds the crate when one changes (a proc macro's own reads are not
+/// tracked). The derivation cache's key holds the file's contents through the spec.
+fn with_files(out: TokenStream, v: &Validated) -> TokenStream {
+    let files = v.files.iter().filter_map(|p| {
+        let abs = std::fs::canonicalize(p).ok()?;
+        let lit = abs.to_str()?.to_string();
+        Some(quote!(
+            const _: &[u8] = include_bytes!(#lit);
+        ))
+    });
+    quote!(#out #(#files)*)
 }
 
 /// The cache, unless `DYNGEN_CACHE=off`; a directory that cannot be used is reported

@@ -32,7 +32,10 @@ use proc_macro::TokenStream;
 #[proc_macro]
 pub fn dynamics(input: TokenStream) -> TokenStream {
     let out = dyngen::syntax::parse::parse_tokens(input.into()).and_then(|robot| {
-        dyngen::syntax::validate(&robot).and_then(|v| expand::expand(&robot, &v))
+        // A `urdf:` path is relative to the crate being built.
+        let dir = std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default();
+        dyngen::syntax::validate_in(&robot, std::path::Path::new(&dir))
+            .and_then(|v| expand::expand(&robot, &v))
     });
     match out {
         Ok(ts) => ts.into(),

@@ -102,7 +102,7 @@ fn exact_cos_sin(k: i64) -> (i128, i128) {
 /// A rational point (c, s) of the unit circle, c² + s² = 1 exactly, within about
 /// 2·10⁻¹⁶ of (cos θ, sin θ) for θ = r + p·π: θ less its nearest multiple k·π/2 is
 /// φ ∈ [−π/4, π/4]; t = tan(φ/2) is replaced by its first continued-fraction
-/// convergent u/v within 2⁻⁵⁵ (v < 2³⁶); then (c, s) = ((v² − u²), 2uv)/(v² + u²),
+/// convergent u/v within 2⁻⁵⁵ (v < 2⁶²); then (c, s) = ((v² − u²), 2uv)/(v² + u²),
 /// turned by the k quarter turns exactly. `None` if an intermediate overflows.
 pub fn unit_circle_point(r: Ratio, p: Ratio) -> Option<(Ratio, Ratio)> {
     use std::f64::consts::PI;
@@ -128,7 +128,8 @@ pub fn unit_circle_point(r: Ratio, p: Ratio) -> Option<(Ratio, Ratio)> {
 }
 
 /// The first convergent u/v of x's continued fraction with |x − u/v| ≤ tol (or the
-/// last one before v exceeds 2³⁶), for |x| ≤ 1.
+/// last one before v exceeds 2⁶²; a tiny x needs v ≈ 1/x, and 0 is within tol of any
+/// |x| < 2⁻⁶²), for |x| ≤ 1.
 fn convergent(x: f64, tol: f64) -> Option<(i128, i128)> {
     let r = Ratio::from_f64(x)?;
     let (mut num, mut den) = (r.num, r.den);
@@ -137,13 +138,16 @@ fn convergent(x: f64, tol: f64) -> Option<(i128, i128)> {
     loop {
         let a = num.div_euclid(den);
         let (h2, k2) = (a.checked_mul(h1)? + h0, a.checked_mul(k1)? + k0);
-        if k2 > 1 << 36 {
+        if k2 > 1 << 62 {
             return Some((h1, k1));
         }
         (h0, h1, k0, k1) = (h1, h2, k1, k2);
         let rem = num - a * den;
-        let err = (r.num.checked_mul(k1)? - r.den.checked_mul(h1)?).abs() as f64
-            / (r.den as f64 * k1 as f64);
+        let err = match (r.num.checked_mul(k1), r.den.checked_mul(h1)) {
+            (Some(x), Some(y)) => (x - y).abs() as f64 / (r.den as f64 * k1 as f64),
+            // Only for a tiny x (v ≈ 1/x), where the quotient is accurate enough.
+            _ => (x - h1 as f64 / k1 as f64).abs(),
+        };
         if rem == 0 || err <= tol {
             return Some((h1, k1));
         }
@@ -573,6 +577,17 @@ mod tests {
             cases.push((Ratio::ZERO, Ratio::new(k, 720).unwrap()));
         }
         cases.push((Ratio::new(1, 1_000_000_000).unwrap(), Ratio::ZERO));
+        // Tiny angles and near misses of a quarter turn (a URDF file's `1.57079632679`):
+        // the convergent needs v ≈ 1/t there, beyond 2³⁶.
+        for (num, den) in [
+            (1, 1_000_000_000_000i128),
+            (-49, 10_000_000_000_000),
+            (1, 1_000_000_000_000_000),
+            (157_079_632_679, 100_000_000_000),
+            (-314_159_265_359, 100_000_000_000),
+        ] {
+            cases.push((Ratio::new(num, den).unwrap(), Ratio::ZERO));
+        }
         for (r, p) in cases {
             let theta = r.to_f64() + p.to_f64() * std::f64::consts::PI;
             let (c, s) = unit_circle_point(r, p).expect("fits");

@@ -10,6 +10,11 @@
 //!          | 'joints'  ':' '[' joint (',' joint)* ','? ']'
 //!          | 'links'   ':' '[' link  (',' link)*  ','? ']'
 //!          | 'budget'  ':' '{' ('terms' | 'coefficients' | 'seconds') ':' value, ... '}'
+//!          | 'urdf' ':' LitStr              (instead of joints, links and convention)
+//!          | 'last_joint' ':' name  |  'lock' ':' '{' name ':' value, ... '}'
+//!          | 'inertial' ':' ('parameters' | 'numbers')  |  'snap' ':' value
+//!          | 'unchecked' ':' 'inertia'
+//! name    := Ident | LitStr                 (a joint of the URDF file)
 //! transform := ('rotx' | 'roty' | 'rotz') '(' value ')' | 'trans' '(' value ',' value ',' value ')'
 //! joint   := ('revolute' | 'prismatic') '{' field (',' field)* ','? '}'
 //!            fields theta d a alpha, optional viscous coulomb rotor
@@ -37,7 +42,15 @@ pub const ITEMS: &[&str] = &[
     "joints",
     "links",
     "budget",
+    "urdf",
+    "last_joint",
+    "lock",
+    "inertial",
+    "snap",
+    "unchecked",
 ];
+/// The items that only a URDF robot takes.
+pub const URDF_ITEMS: &[&str] = &["last_joint", "lock", "inertial", "snap", "unchecked"];
 /// Fields of a joint row.
 pub const JOINT_FIELDS: &[&str] = &["theta", "d", "a", "alpha", "viscous", "coulomb", "rotor"];
 /// Fields of a link entry.
@@ -120,6 +133,15 @@ pub struct BudgetAst {
     pub fields: Vec<Field<Value>>,
 }
 
+/// A joint of a URDF file, named as an identifier or a string literal.
+#[derive(Clone, Debug)]
+pub struct JointName {
+    /// The name.
+    pub name: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
 /// The whole `dynamics!` input.
 #[derive(Clone, Debug)]
 pub struct Robot {
@@ -143,4 +165,17 @@ pub struct Robot {
     pub tool: Option<(Vec<TransformAst>, Span)>,
     /// `budget: { .. }`.
     pub budget: Option<BudgetAst>,
+    /// `urdf: "path"`: the arm from a URDF file (relative to the crate's manifest
+    /// directory, or the description file's directory in the command-line tool).
+    pub urdf: Option<syn::LitStr>,
+    /// `last_joint: name`: the chain's last moving joint.
+    pub last_joint: Option<JointName>,
+    /// `lock: { name: value, .. }`: joints held fixed, and the braces.
+    pub lock: Option<(Vec<(JointName, Value)>, Span)>,
+    /// `inertial: parameters | numbers`.
+    pub inertial: Option<syn::Ident>,
+    /// `snap: tolerance` (rad) for angles near multiples of π/2.
+    pub snap: Option<Value>,
+    /// `unchecked: inertia` (a URDF robot: no physical checks of its inertias).
+    pub unchecked: Option<syn::Ident>,
 }

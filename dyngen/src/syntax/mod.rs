@@ -18,7 +18,7 @@ pub mod parse;
 pub mod spec;
 pub mod valid;
 
-pub use valid::{validate, Limits, Validated, MAX_JOINTS};
+pub use valid::{validate, validate_in, Limits, Validated, MAX_JOINTS};
 
 use spec::RobotSpec;
 
@@ -130,6 +130,11 @@ fn location(_: &syn::Error) -> (usize, usize, usize, usize) {
 /// assert_eq!((e.0[0].line, e.0[0].column), (2, 12));
 /// ```
 pub fn parse_str(text: &str) -> Result<Description, Errors> {
+    parse_str_in(text, std::path::Path::new("."))
+}
+
+/// [`parse_str`] with a `urdf:` path relative to `dir` (a description file's directory).
+pub fn parse_str_in(text: &str, dir: &std::path::Path) -> Result<Description, Errors> {
     let tokens: proc_macro2::TokenStream = text.parse().map_err(|e: proc_macro2::LexError| {
         Errors::from(syn::Error::new(
             e.span(),
@@ -137,7 +142,7 @@ pub fn parse_str(text: &str) -> Result<Description, Errors> {
         ))
     })?;
     let robot = parse::parse_tokens(tokens)?;
-    let v = validate(&robot)?;
+    let v = validate_in(&robot, dir)?;
     let docs = robot
         .attrs
         .iter()

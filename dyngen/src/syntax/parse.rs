@@ -118,6 +118,12 @@ impl Parse for Robot {
             base: None,
             tool: None,
             budget: None,
+            urdf: None,
+            last_joint: None,
+            lock: None,
+            inertial: None,
+            snap: None,
+            unchecked: None,
         };
         while !body.is_empty() {
             let key = item_key(&body)?;
@@ -189,8 +195,83 @@ fn item(body: ParseStream, key: &Ident, robot: &mut Robot) -> syn::Result<()> {
         "base" => once(&mut robot.base, key, || parse_transforms(body, "base")),
         "tool" => once(&mut robot.tool, key, || parse_transforms(body, "tool")),
         "links" => once(&mut robot.links, key, || parse_links(body)),
+        "urdf" => once(&mut robot.urdf, key, || {
+            body.parse::<syn::LitStr>().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    "expected the URDF file's path as a string: `urdf: \"arm.urdf\"`",
+                )
+            })
+        }),
+        "last_joint" => once(&mut robot.last_joint, key, || parse_joint_name(body)),
+        "lock" => once(&mut robot.lock, key, || parse_lock(body)),
+        "inertial" => once(&mut robot.inertial, key, || {
+            parse_word(body, &["parameters", "numbers"], "`inertial: parameters` (the file's numbers as defaults of parameters) or `inertial: numbers` (as constants)")
+        }),
+        "snap" => once(&mut robot.snap, key, || parse_value(body)),
+        "unchecked" => once(&mut robot.unchecked, key, || {
+            parse_word(body, &["inertia"], "`unchecked: inertia`")
+        }),
         _ => once(&mut robot.budget, key, || parse_budget(body)),
     }
+}
+
+/// A joint of the URDF file: an identifier or a string literal.
+fn parse_joint_name(body: ParseStream) -> syn::Result<JointName> {
+    if body.peek(syn::LitStr) {
+        let s: syn::LitStr = body.parse()?;
+        return Ok(JointName {
+            name: s.value(),
+            span: s.span(),
+        });
+    }
+    let id = Ident::parse_any(body).map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected a joint of the URDF file, as a name or a string: `panda_joint7` or `\"joint-7\"`",
+        )
+    })?;
+    Ok(JointName {
+        name: id.to_string(),
+        span: id.span(),
+    })
+}
+
+/// `lock: { name: value, ... }`.
+fn parse_lock(body: ParseStream) -> syn::Result<(Vec<(JointName, Value)>, Span)> {
+    if !body.peek(syn::token::Brace) {
+        return Err(body.error("expected `{ joint: value, ... }` after `lock:`"));
+    }
+    let content;
+    let braces = braced!(content in body);
+    let entries = comma_separated(&content, "`lock`", |c| {
+        let name = parse_joint_name(c)?;
+        if !c.peek(Token![:]) {
+            return Err(c.error(format!(
+                "expected `:` and the held value after `{}`",
+                name.name
+            )));
+        }
+        c.parse::<Token![:]>()?;
+        Ok((name, parse_value(c)?))
+    })?;
+    Ok((entries, braces.span.join()))
+}
+
+/// One of `words`, or an error that says `expected`.
+fn parse_word(body: ParseStream, words: &[&str], expected: &str) -> syn::Result<Ident> {
+    let word: Ident = Ident::parse_any(body)
+        .map_err(|e| syn::Error::new(e.span(), format!("expected {expected}")))?;
+    if !words.contains(&word.to_string().as_str()) {
+        return Err(syn::Error::new(
+            word.span(),
+            format!(
+                "unknown `{word}`: expected {expected}{}",
+                suggest(&word.to_string(), words)
+            ),
+        ));
+    }
+    Ok(word)
 }
 
 /// Fills `slot` with `parse()`, unless the item `key` has been given before.

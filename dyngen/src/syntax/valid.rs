@@ -16,6 +16,7 @@ mod inertia;
 mod joints;
 mod links;
 mod names;
+mod urdf;
 mod values;
 
 use super::ast::{JointRow, LinkRow, Robot, Value};
@@ -46,6 +47,9 @@ pub struct Validated {
     pub spec: RobotSpec,
     /// The derivation's limits.
     pub limits: Limits,
+    /// The files the description read (a URDF file): a build must be redone when they
+    /// change.
+    pub files: Vec<std::path::PathBuf>,
 }
 
 /// Collects errors so the user sees all of them at once.
@@ -72,8 +76,19 @@ impl ErrorList {
     }
 }
 
-/// Validates and lowers the parsed input.
+/// Validates and lowers the parsed input, with a `urdf:` path relative to the current
+/// directory.
 pub fn validate(robot: &Robot) -> syn::Result<Validated> {
+    validate_in(robot, std::path::Path::new("."))
+}
+
+/// Validates and lowers the parsed input, with a `urdf:` path relative to `dir` (the
+/// macro passes the crate's manifest directory).
+pub fn validate_in(robot: &Robot, dir: &std::path::Path) -> syn::Result<Validated> {
+    if let Some(lit) = &robot.urdf {
+        return urdf::validate(robot, lit, dir);
+    }
+    urdf_items_without_file(robot)?;
     let rows = joint_rows(robot)?;
     let mut errs = ErrorList::default();
     let links = links_per_joint(robot, rows.len(), &mut errs);
@@ -104,7 +119,28 @@ pub fn validate(robot: &Robot) -> syn::Result<Validated> {
             defaults: Vec::new(),
         },
         limits,
+        files: Vec::new(),
     })
+}
+
+/// `last_joint`, `lock`, `inertial`, `snap` and `unchecked` belong to a URDF robot.
+fn urdf_items_without_file(robot: &Robot) -> syn::Result<()> {
+    let span = robot
+        .last_joint
+        .as_ref()
+        .map(|n| n.span)
+        .or(robot.lock.as_ref().map(|l| l.1))
+        .or(robot.inertial.as_ref().map(|w| w.span()))
+        .or(robot.snap.as_ref().map(|v| v.span))
+        .or(robot.unchecked.as_ref().map(|w| w.span()));
+    match span {
+        Some(span) => Err(syn::Error::new(
+            span,
+            "only a robot read from a URDF file (`urdf: \"arm.urdf\"`) takes `last_joint`, \
+             `lock`, `inertial`, `snap` and a robot-wide `unchecked`",
+        )),
+        None => Ok(()),
+    }
 }
 
 /// The first step: `joints: [ ... ]` with 1 to [`MAX_JOINTS`] rows. Without them

@@ -214,13 +214,14 @@ fn arm_with_end_effector(extra: &str) -> String {
             "l2",
             "ee",
             &format!("<origin xyz=\"0.4 0 0\" rpy=\"0 0 {FRAC_PI_2}\"/>")
-        ) + &joint(
+        ) + joint(
             "tool_joint",
             "fixed",
             "ee",
             "tool0",
             "<origin xyz=\"0 0 0.2\"/>"
-        ),
+        )
+        .as_str(),
     ))
 }
 
@@ -396,14 +397,14 @@ fn floating_and_unknown_joints() {
     );
     // In the fixed base: ignored.
     let c = ok(
-        &robot(&(base.clone() + &joint("free", "floating", "base", "x", ""))),
+        &robot(&(base.clone() + joint("free", "floating", "base", "x", "").as_str())),
         &Options::default(),
     );
     assert_eq!(c.joints[0].inertial.mass, 1.0);
     // On a merged body: refused.
     for kind in ["floating", "planar", "ball"] {
         let e = err(
-            &robot(&(base.clone() + &joint("odd", kind, "l1", "x", ""))),
+            &robot(&(base.clone() + joint("odd", kind, "l1", "x", "").as_str())),
             &Options::default(),
         );
         assert!(
@@ -412,7 +413,7 @@ fn floating_and_unknown_joints() {
         );
         assert!(e.to_string().contains(&format!("'{kind}'")), "{e}");
         let e = err(
-            &robot(&(base.clone() + &joint("odd", kind, "l1", "x", ""))),
+            &robot(&(base.clone() + joint("odd", kind, "l1", "x", "").as_str())),
             &opts(None, &lock(&[("odd", 1.0)])),
         );
         assert!(matches!(&e, UrdfError::LockNotMovable { .. }), "{e:?}");

@@ -19,9 +19,36 @@ pub(super) fn items(d: &Derivation, names: &Names) -> TokenStream {
         "Physical parameters of [`{}`], one per symbolic value in its description.",
         model
     );
+    // A URDF robot's parameters default to the file's values (any others to 0).
+    let (derive_default, default_impl) = if d.spec.defaults.is_empty() {
+        (quote!(Default,), quote!())
+    } else {
+        let values = d.params.iter().map(|p| {
+            let x = d
+                .spec
+                .defaults
+                .iter()
+                .find(|(n, _)| n == p)
+                .map_or(0.0, |(_, x)| *x);
+            proc_macro2::Literal::f64_suffixed(x)
+        });
+        (
+            quote!(),
+            quote! {
+                impl ::core::default::Default for #params {
+                    /// The values of the description's URDF file (0 for any other
+                    /// parameter).
+                    fn default() -> Self {
+                        Self { #(#fields: #values),* }
+                    }
+                }
+            },
+        )
+    };
     quote! {
+        #default_impl
         #[doc = #doc]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        #[derive(Clone, Copy, Debug, #derive_default PartialEq)]
         #[allow(non_snake_case)]
         #vis struct #params {
             #( #[doc = concat!("`", #param_names, "`")] pub #fields: f64, )*

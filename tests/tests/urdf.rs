@@ -1,0 +1,189 @@
+//! URDF arms against Pinocchio: the UR5, the Franka Panda and the Unitree Z1 read from
+//! their URDF files (example-robot-data 6.0.0, `tests/data/urdf/`), with τ, M, g and
+//! C q̇ at 50 states each as Pinocchio 4.1 computes them (`tests/data/pinocchio_urdf.py`
+//! writes `tests/data/<arm>_pinocchio.json`); and the same against `dyngen::numeric`
+//! on the generated `model()`.
+
+use dyngen::{numeric, Convention, Dynamics};
+use dyngen_macros::dynamics;
+use nalgebra::{SMatrix, SVector};
+
+dynamics! {
+    /// The UR5 from its URDF file, inertial data as parameters (the file's defaults).
+    robot Ur5Urdf { urdf: "data/urdf/ur5_robot.urdf" }
+}
+
+dynamics! {
+    /// The Panda: the fingers are off the chain to joint 7, so held at 0 and merged
+    /// into link 7 with the hand.
+    robot PandaUrdf { urdf: "data/urdf/panda.urdf", last_joint: panda_joint7 }
+}
+
+dynamics! {
+    /// The Z1 (axes y and x among z), its gripper held, inertial data as numbers.
+    robot Z1Urdf {
+        urdf: "data/urdf/z1.urdf",
+        last_joint: joint6,
+        lock: { jointGripper: 0 },
+        inertial: numbers,
+    }
+}
+
+const TOL: f64 = 1e-12;
+
+fn fixture(arm: &str) -> serde_json::Value {
+    let path = format!("{}/data/{arm}_pinocchio.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).expect("json")
+}
+
+fn vector<const N: usize>(v: &serde_json::Value) -> SVector<f64, N> {
+    let xs: Vec<f64> = v
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    SVector::from_column_slice(&xs)
+}
+
+fn matrix<const N: usize>(v: &serde_json::Value) -> SMatrix<f64, N, N> {
+    let rows = v.as_array().expect("rows");
+    SMatrix::from_fn(|i, j| rows[i][j].as_f64().expect("number"))
+}
+
+/// The largest entry-wise difference relative to max(1, |reference|).
+fn rel<const R: usize, const C: usize>(x: &SMatrix<f64, R, C>, y: &SMatrix<f64, R, C>) -> f64 {
+    x.iter()
+        .zip(y.iter())
+        .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+        .fold(0.0, f64::max)
+}
+
+/// The generated functions and `dyngen::numeric` on `model()` against every state of
+/// the fixture: the worst relative differences (generated, numeric).
+fn against_pinocchio<R: Dynamics<N, K>, const N: usize, const K: usize>(
+    arm: &str,
+    params: &R::Params,
+) -> (f64, f64) {
+    let data = fixture(arm);
+    let a = R::coefficients(params);
+    let model = R::model(params);
+    assert_eq!(model.convention, Convention::General);
+    let states = data["states"].as_array().expect("states");
+    assert!(states.len() >= 50);
+    let (mut worst, mut worst_numeric) = (0.0f64, 0.0f64);
+    for s in states {
+        let (q, qd, qdd) = (
+            vector::<N>(&s["q"]),
+            vector::<N>(&s["qd"]),
+            vector::<N>(&s["qdd"]),
+        );
+        let (tau, m, g, c) = (
+            vector::<N>(&s["tau"]),
+            matrix::<N>(&s["M"]),
+            vector::<N>(&s["g"]),
+            vector::<N>(&s["c"]),
+        );
+        worst = worst
+            .max(rel(&R::inverse_dynamics(&q, &qd, &qdd, &a), &tau))
+            .max(rel(&R::mass_matrix(&q, &a), &m))
+            .max(rel(&R::gravity(&q, &a), &g))
+            .max(rel(&R::coriolis_vector(&q, &qd, &a), &c))
+            .max(rel(&(R::coriolis_matrix(&q, &qd, &a) * qd), &c));
+        let nt = numeric::inverse_dynamics(&model, q.as_slice(), qd.as_slice(), qdd.as_slice())
+            .expect("τ");
+        let nm = numeric::mass_matrix(&model, q.as_slice()).expect("M");
+        let ng = numeric::gravity(&model, q.as_slice()).expect("g");
+        worst_numeric = worst_numeric
+            .max(rel(&SVector::<f64, N>::from_column_slice(&nt), &tau))
+            .max(rel(
+                &SMatrix::<f64, N, N>::from_column_slice(nm.as_slice()),
+                &m,
+            ))
+            .max(rel(&SVector::<f64, N>::from_column_slice(&ng), &g));
+    }
+    eprintln!("{arm}: generated {worst:e}, numeric {worst_numeric:e} (K = {K})");
+    (worst, worst_numeric)
+}
+
+#[test]
+fn ur5_matches_pinocchio() {
+    let (w, n) = against_pinocchio::<Ur5Urdf, 6, { Ur5Urdf::K }>("ur5", &Ur5UrdfParams::default());
+    assert!(w <= TOL && n <= TOL, "{w:e} {n:e}");
+}
+
+#[test]
+fn panda_matches_pinocchio() {
+    let (w, n) =
+        against_pinocchio::<PandaUrdf, 7, { PandaUrdf::K }>("panda", &PandaUrdfParams::default());
+    assert!(w <= TOL && n <= TOL, "{w:e} {n:e}");
+}
+
+#[test]
+fn z1_matches_pinocchio() {
+    let (w, n) = against_pinocchio::<Z1Urdf, 6, { Z1Urdf::K }>("z1", &Z1UrdfParams::default());
+    assert!(w <= TOL && n <= TOL, "{w:e} {n:e}");
+}
+
+/// With the file's numbers as constants the coefficients are the base parameters:
+/// far fewer than with the inertial data as parameters.
+#[test]
+fn numbers_give_few_coefficients() {
+    eprintln!(
+        "K: UR5 {} (parameters), Panda {} (parameters), Z1 {} (numbers)",
+        Ur5Urdf::K,
+        PandaUrdf::K,
+        Z1Urdf::K
+    );
+    assert!(Z1Urdf::K <= 2, "{}", Z1Urdf::K);
+}
+
+/// The chain's joints, limits and merged masses as Pinocchio reads them.
+#[test]
+fn joints_and_masses_as_pinocchio_reads_them() {
+    for (arm, model) in [
+        ("ur5", Ur5Urdf::model(&Ur5UrdfParams::default())),
+        ("panda", PandaUrdf::model(&PandaUrdfParams::default())),
+        ("z1", Z1Urdf::model(&Z1UrdfParams::default())),
+    ] {
+        let data = fixture(arm);
+        let joints = data["joints"].as_array().expect("joints");
+        assert_eq!(joints.len(), model.dof(), "{arm}");
+        let total: f64 = model.links.iter().map(|l| l.mass).sum();
+        let expected = data["total_mass"].as_f64().expect("total mass");
+        assert!(
+            (total - expected).abs() <= 1e-12 * expected,
+            "{arm}: {total} vs {expected}"
+        );
+        for (j, link) in joints.iter().zip(&model.links) {
+            let near = |x: f64, y: &serde_json::Value| {
+                let y = y.as_f64().expect("number");
+                assert!(
+                    (x - y).abs() <= 1e-12 * y.abs().max(1.0),
+                    "{arm} {}: {x} vs {y}",
+                    j["name"]
+                );
+            };
+            near(link.limits.lower, &j["lower"]);
+            near(link.limits.upper, &j["upper"]);
+            near(link.limits.velocity, &j["velocity"]);
+            near(link.limits.effort, &j["effort"]);
+            for k in 0..3 {
+                near(link.axis[k], &j["axis"][k]);
+            }
+            // The merged body in the link frame: mass, centre of mass, inertia about it.
+            let body = &j["body"];
+            near(link.mass, &body["mass"]);
+            for k in 0..3 {
+                near(link.com[k], &body["lever"][k]);
+            }
+            let i = link.inertia_matrix();
+            for r in 0..3 {
+                for c in 0..3 {
+                    near(i[(r, c)], &body["inertia"][r][c]);
+                }
+            }
+        }
+    }
+}
