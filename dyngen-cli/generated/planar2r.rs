@@ -703,12 +703,17 @@ impl Planar2R {
         ::dyngen::alloc::vec![::dyngen::Link { kind : ::dyngen::JointKind::Revolute,
         theta : 0f64, d : 0f64, a : p.l1, alpha : 0f64, mass : p.m1, com : [(p.d1 - p
         .l1), 0f64, 0f64], inertia : [p.Ixx1, p.Iyy1, p.Izz1, 0f64, 0f64, 0f64], viscous
-        : 0.0, coulomb : 0.0, rotor_inertia : 0.0, }, ::dyngen::Link { kind :
-        ::dyngen::JointKind::Revolute, theta : 0f64, d : 0f64, a : p.l2, alpha : 0f64,
-        mass : p.m2, com : [(p.d2 - p.l2), 0f64, 0f64], inertia : [p.Ixx2, p.Iyy2, p
-        .Izz2, 0f64, 0f64, 0f64], viscous : 0.0, coulomb : 0.0, rotor_inertia : 0.0, }],
-        gravity : [0f64, (- p.g0), 0f64], convention : ::dyngen::Convention::Standard,
-        base : ::dyngen::compose(& []), tool : ::dyngen::compose(& []), } }
+        : 0.0, coulomb : 0.0, rotor_inertia : 0.0, origin : ::dyngen::compose(& []), axis
+        : [0f64, 0f64, 1f64], limits : ::dyngen::JointLimits { lower : f64::NEG_INFINITY,
+        upper : f64::INFINITY, velocity : f64::INFINITY, effort : f64::INFINITY }, },
+        ::dyngen::Link { kind : ::dyngen::JointKind::Revolute, theta : 0f64, d : 0f64, a
+        : p.l2, alpha : 0f64, mass : p.m2, com : [(p.d2 - p.l2), 0f64, 0f64], inertia :
+        [p.Ixx2, p.Iyy2, p.Izz2, 0f64, 0f64, 0f64], viscous : 0.0, coulomb : 0.0,
+        rotor_inertia : 0.0, origin : ::dyngen::compose(& []), axis : [0f64, 0f64, 1f64],
+        limits : ::dyngen::JointLimits { lower : f64::NEG_INFINITY, upper :
+        f64::INFINITY, velocity : f64::INFINITY, effort : f64::INFINITY }, }], gravity :
+        [0f64, (- p.g0), 0f64], convention : ::dyngen::Convention::Standard, base :
+        ::dyngen::compose(& []), tool : ::dyngen::compose(& []), } }
     }
 }
 #[allow(

@@ -53,7 +53,17 @@ fn check_all(cases: &[PathBuf]) -> BTreeMap<String, (String, bool)> {
             c.display()
         ));
     }
-    let dir = harness::write_crate("dyngen-ui", &manifest, &[]);
+    // The URDF files the cases read (`urdf: "urdf/<file>"`, relative to the crate).
+    let urdf: Vec<(String, String)> = std::fs::read_dir(ws.join("tests/ui/urdf"))
+        .expect("tests/ui/urdf")
+        .map(|e| e.expect("entry").path())
+        .map(|p| {
+            let name = format!("urdf/{}", p.file_name().expect("name").to_string_lossy());
+            (name, std::fs::read_to_string(&p).expect("urdf"))
+        })
+        .collect();
+    let files: Vec<(&str, String)> = urdf.iter().map(|(n, t)| (n.as_str(), t.clone())).collect();
+    let dir = harness::write_crate("dyngen-ui", &manifest, &files);
     let out = harness::cargo(&dir)
         .args([
             "check",

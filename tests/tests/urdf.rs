@@ -187,3 +187,75 @@ fn joints_and_masses_as_pinocchio_reads_them() {
         }
     }
 }
+
+/// The same arm written both ways: the Panda's URDF link frames are the frames of its
+/// modified-DH table (`robots::Panda`), except that the table's frame 7 sits at the
+/// flange, d₇ = 0.107 m further along z₇. With the URDF's merged inertial data moved
+/// there, the DH model gives the URDF model's τ, M and g to rounding.
+#[test]
+fn panda_from_urdf_and_from_dh_agree() {
+    use robots::panda::Panda;
+    let urdf = PandaUrdf::model(&PandaUrdfParams::default());
+    let d7 = 0.107;
+    let value = |name: &str| -> f64 {
+        let (stem, i) = name.split_at(
+            name.find(|c: char| c.is_ascii_digit())
+                .unwrap_or(name.len()),
+        );
+        let link = i.parse::<usize>().ok().map(|i| &urdf.links[i - 1]);
+        let inertia = |k: usize| link.expect("link").inertia[k];
+        match (stem, i) {
+            ("d", "1") => 0.333,
+            ("d", "3") => 0.316,
+            ("l", "4") => 0.0825,
+            ("l", "5") => -0.0825,
+            ("d", "5") => 0.384,
+            ("l", "7") => 0.088,
+            ("d", "7") => d7,
+            ("g", "0") => 9.81,
+            ("m", _) => link.expect("link").mass,
+            ("cx", _) => link.expect("link").com[0],
+            ("cy", _) => link.expect("link").com[1],
+            ("cz", "7") => link.expect("link").com[2] - d7,
+            ("cz", _) => link.expect("link").com[2],
+            ("Ixx", _) => inertia(0),
+            ("Iyy", _) => inertia(1),
+            ("Izz", _) => inertia(2),
+            ("Ixy", _) => inertia(3),
+            ("Ixz", _) => inertia(4),
+            ("Iyz", _) => inertia(5),
+            _ => panic!("no value for {name}"),
+        }
+    };
+    let values: Vec<f64> = Panda::PARAMETER_NAMES.iter().map(|n| value(n)).collect();
+    let dh = robots::panda::PandaParams::from_values(values.try_into().expect("length"));
+    let (a_dh, a_urdf) = (
+        Panda::coefficients(&dh),
+        PandaUrdf::coefficients(&PandaUrdfParams::default()),
+    );
+    let mut worst = 0.0f64;
+    let mut x = 0.37f64;
+    let mut next = || {
+        // A fixed sequence in [−2, 2] (no random-number dependency).
+        x = (x * 7919.0 + 0.123).fract();
+        4.0 * x - 2.0
+    };
+    for _ in 0..50 {
+        let q = SVector::<f64, 7>::from_fn(|_, _| next());
+        let qd = SVector::<f64, 7>::from_fn(|_, _| next());
+        let qdd = SVector::<f64, 7>::from_fn(|_, _| next());
+        let tau = PandaUrdf::inverse_dynamics(&q, &qd, &qdd, &a_urdf);
+        worst = worst
+            .max(rel(&Panda::inverse_dynamics(&q, &qd, &qdd, &a_dh), &tau))
+            .max(rel(
+                &Panda::mass_matrix(&q, &a_dh),
+                &PandaUrdf::mass_matrix(&q, &a_urdf),
+            ))
+            .max(rel(
+                &Panda::gravity(&q, &a_dh),
+                &PandaUrdf::gravity(&q, &a_urdf),
+            ));
+    }
+    eprintln!("Panda, DH against URDF: {worst:e}");
+    assert!(worst <= TOL, "{worst:e}");
+}

@@ -11,7 +11,7 @@ use proc_macro2::Span;
 /// The tensor's components in the order of `inertia: [..]`.
 const COMPONENTS: [&str; 6] = ["Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"];
 const AXES: [&str; 3] = ["x", "y", "z"];
-const OPT_OUT: &str = "if the data set really is like this, add `unchecked: inertia` to the link";
+const OPT_OUT: &str = "if the data set really is like this, add `unchecked: inertia` to the link (to the robot, for a URDF file)";
 
 /// Checks link `n`'s tensor as far as its entries are numbers. `at` is where each
 /// component is written, `whole` the whole tensor.

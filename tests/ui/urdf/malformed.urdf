@@ -1,0 +1,4 @@
+<robot name="broken">
+  <link name="a">
+  <joint name="j" type="revolute">
+</robot>

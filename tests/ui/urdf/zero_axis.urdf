@@ -1,0 +1,7 @@
+<robot name="zero">
+  <link name="a"/>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 0"/>
+  </joint>
+</robot>

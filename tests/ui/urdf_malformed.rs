@@ -1,0 +1,7 @@
+// Malformed XML: the error is at the path and names the file's line.
+
+dyngen_macros::dynamics! {
+    robot Arm { urdf: "urdf/malformed.urdf" }
+}
+
+fn main() {}
