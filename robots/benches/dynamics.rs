@@ -40,7 +40,8 @@ use dyngen::{Dynamics, JointKind};
 use robots::planar2r::{Planar2R, Planar2RParams};
 use robots::{
     anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5,
-    Anthropomorphic3R, CurvedWrist, Cylindrical, Panda, Puma560, Scara, Stanford, Ur5,
+    Anthropomorphic3R, CurvedWrist, Cylindrical, Panda, PandaUrdf, PandaUrdfParams, Puma560, Scara,
+    Stanford, Ur5, Ur5Urdf, Ur5UrdfParams, Z1Params, Z1,
 };
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -92,6 +93,9 @@ fn main() {
     bench.robot::<Stanford, 6, { Stanford::K }>(&stanford::rtb_params(), (0.3, 1.3));
     bench.robot::<CurvedWrist, 6, { CurvedWrist::K }>(&curved_wrist::sample_params(), (0.0, 0.0));
     bench.robot::<Panda, 7, { Panda::K }>(&panda::rtb_params(), (0.0, 0.0));
+    bench.robot::<Ur5Urdf, 6, { Ur5Urdf::K }>(&Ur5UrdfParams::default(), (0.0, 0.0));
+    bench.robot::<PandaUrdf, 7, { PandaUrdf::K }>(&PandaUrdfParams::default(), (0.0, 0.0));
+    bench.robot::<Z1, 6, { Z1::K }>(&Z1Params::default(), (0.0, 0.0));
 
     bench.finish();
 }

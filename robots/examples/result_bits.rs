@@ -93,4 +93,7 @@ fn main() {
     show!(Stanford, 6, 46, robots::stanford::rtb_params());
     show!(CurvedWrist, 6, 44, robots::curved_wrist::sample_params());
     show!(Panda, 7, 71, robots::panda::rtb_params());
+    show!(Ur5Urdf, 6, 36, robots::Ur5UrdfParams::default());
+    show!(PandaUrdf, 7, 43, robots::PandaUrdfParams::default());
+    show!(Z1, 6, 36, robots::Z1Params::default());
 }

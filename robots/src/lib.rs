@@ -1,5 +1,6 @@
-//! Ready models built with `dyngen_macros::dynamics!`, symbolic (all but `CurvedWrist`'s geometry), with
-//! numeric parameter sets documented with their source.
+//! Ready models built with `dyngen_macros::dynamics!`, symbolic (all but `CurvedWrist`'s
+//! and the URDF arms' geometry), with numeric parameter sets documented with their
+//! source; the URDF arms (`urdf_arms`) take theirs from their files.
 //!
 //! Your own arm is one macro call away; this one (a pendulum: a point mass m at
 //! length l, under gravity g along −y₀) is derived when the doctest compiles:
@@ -49,6 +50,7 @@ pub mod puma560;
 pub mod scara;
 pub mod stanford;
 pub mod ur5;
+pub mod urdf_arms;
 
 pub use anthropomorphic::{Anthropomorphic3R, Anthropomorphic3RParams};
 pub use curved_wrist::{CurvedWrist, CurvedWristParams};
@@ -59,3 +61,4 @@ pub use puma560::{Puma560, Puma560Params};
 pub use scara::{Scara, ScaraParams};
 pub use stanford::{Stanford, StanfordParams};
 pub use ur5::{Ur5, Ur5Params};
+pub use urdf_arms::{PandaUrdf, PandaUrdfParams, Ur5Urdf, Ur5UrdfParams, Z1Params, Z1};

@@ -281,6 +281,20 @@ robot_tests!(
     robots::panda::rtb_params(),
     (0.0, 0.0)
 );
+// The URDF arms, with their files' inertial data.
+robot_tests!(
+    ur5_urdf,
+    robots::Ur5Urdf,
+    robots::Ur5UrdfParams::default(),
+    (0.0, 0.0)
+);
+robot_tests!(
+    panda_urdf,
+    robots::PandaUrdf,
+    robots::PandaUrdfParams::default(),
+    (0.0, 0.0)
+);
+robot_tests!(z1, robots::Z1, robots::Z1Params::default(), (0.0, 0.0));
 
 #[test]
 fn puma560_matches_the_toolbox_reference() {

@@ -335,3 +335,16 @@ robustness!(
     robots::panda::rtb_params(),
     (0.0, 0.0)
 );
+robustness!(
+    ur5_urdf,
+    robots::Ur5Urdf,
+    robots::Ur5UrdfParams::default(),
+    (0.0, 0.0)
+);
+robustness!(
+    panda_urdf,
+    robots::PandaUrdf,
+    robots::PandaUrdfParams::default(),
+    (0.0, 0.0)
+);
+robustness!(z1, robots::Z1, robots::Z1Params::default(), (0.0, 0.0));

@@ -202,7 +202,11 @@ fn panda_from_urdf_and_from_dh_agree() {
             name.find(|c: char| c.is_ascii_digit())
                 .unwrap_or(name.len()),
         );
-        let link = i.parse::<usize>().ok().map(|i| &urdf.links[i - 1]);
+        let link = i
+            .parse::<usize>()
+            .ok()
+            .filter(|&i| i > 0)
+            .map(|i| &urdf.links[i - 1]);
         let inertia = |k: usize| link.expect("link").inertia[k];
         match (stem, i) {
             ("d", "1") => 0.333,
