@@ -500,3 +500,59 @@ fn operation_counts_match_the_emitted_code() {
         }
     }
 }
+
+/// A URDF file given directly (the model named after its stem), with `--last-joint`;
+/// and a description whose `urdf:` path is relative to the description's directory.
+#[test]
+fn reads_urdf_files() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/urdf");
+    let z1 = data.join("z1.urdf");
+    let o = dyngen(&[
+        z1.to_str().unwrap(),
+        "--last-joint",
+        "joint6",
+        "--show",
+        "counts",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("\nZ1: N = 6 joints (RRRRRR)"), "{out}");
+    assert!(out.contains("inverse_dynamics: "), "{out}");
+    // Without --last-joint the gripper joint is the chain's seventh joint.
+    let o = dyngen(&[z1.to_str().unwrap(), "--show", "counts"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("\nZ1: N = 7 joints"), "{}", stdout(&o));
+
+    let dir = std::env::temp_dir().join(format!("dyngen-cli-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&z1, dir.join("arm.urdf")).unwrap();
+    let desc = dir.join("z1.dyn");
+    std::fs::write(
+        &desc,
+        "robot Z1Numbers { urdf: \"arm.urdf\", last_joint: joint6, inertial: numbers }",
+    )
+    .unwrap();
+    let rs = dir.join("z1.rs");
+    let o = dyngen(&[desc.to_str().unwrap(), "--emit-rs", rs.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&rs).unwrap();
+    assert!(text.contains("struct Z1Numbers"), "no model in the file");
+    assert!(
+        text.contains("Convention::General"),
+        "model() is not the general one"
+    );
+    // A name the file does not have is an error that says so, at the name.
+    std::fs::write(
+        &desc,
+        "robot Z1 { urdf: \"arm.urdf\", last_joint: joint66 }",
+    )
+    .unwrap();
+    let o = dyngen(&[desc.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("no joint of that name"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

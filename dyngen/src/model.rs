@@ -240,20 +240,16 @@ impl Model {
     /// link i's centre of mass becomes P_i⁻¹ r_c and its inertia R_Pᵀ I R_P; the
     /// leading Rx(α₀) turns gravity.
     ///
-    /// # Panics
-    ///
-    /// If the model is [`Convention::General`]: a general chain has no DH form in
-    /// general (its axes need not meet the DH conditions). Use [`Model::general_form`]
-    /// to bring models to one form; every function of [`crate::numeric`] takes all
-    /// three conventions.
-    pub fn standard_form(&self) -> Model {
+    /// `None` if the model is [`Convention::General`]: a general chain has no DH form
+    /// in general (its axes need not meet the DH conditions). Use
+    /// [`Model::general_form`] to bring models to one form; every function of
+    /// [`crate::numeric`] takes all three conventions.
+    pub fn standard_form(&self) -> Option<Model> {
         let rb = nalgebra::Matrix3::from_fn(|i, j| self.base[i][j]);
         let mut g = rb.transpose() * nalgebra::Vector3::from(self.gravity);
         let links = match self.convention {
             Convention::Standard => self.links.clone(),
-            Convention::General => {
-                panic!("Model::standard_form: a Convention::General model has no DH form")
-            }
+            Convention::General => return None,
             Convention::Modified => {
                 let n = self.links.len();
                 if let Some(first) = self.links.first() {
@@ -291,13 +287,13 @@ impl Model {
             }
         };
         // Modified DH's a₀ translates the base only: no effect on the dynamics.
-        Model {
+        Some(Model {
             links,
             gravity: [g[0], g[1], g[2]],
             convention: Convention::Standard,
             base: IDENTITY,
             tool: self.tool,
-        }
+        })
     }
 }
 
@@ -456,7 +452,7 @@ mod tests {
             convention: Convention::Modified,
             ..Default::default()
         };
-        let std = m.standard_form();
+        let std = m.standard_form().expect("a DH chain");
         assert_eq!(std.convention, Convention::Standard);
         let q = [0.3, 0.2, -1.1, 2.0];
         let fm = modified_frames(&m, &q);
@@ -630,11 +626,9 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "no DH form")]
     fn a_general_chain_has_no_standard_form() {
-        test_chain(Convention::Standard)
-            .general_form()
-            .standard_form();
+        let general = test_chain(Convention::Standard).general_form();
+        assert_eq!(general.standard_form(), None);
     }
 
     #[test]

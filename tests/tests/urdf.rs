@@ -136,7 +136,7 @@ fn numbers_give_few_coefficients() {
         PandaUrdf::K,
         Z1Urdf::K
     );
-    assert!(Z1Urdf::K <= 2, "{}", Z1Urdf::K);
+    assert_eq!(Z1Urdf::K, 1);
 }
 
 /// The chain's joints, limits and merged masses as Pinocchio reads them.

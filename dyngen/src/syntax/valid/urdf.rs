@@ -271,6 +271,8 @@ mod tests {
     }
 
     #[test]
+    // The literals are what files write, not stand-ins for the constants.
+    #[allow(clippy::approx_constant)]
     fn right_angles_are_exact_within_rounding_or_snap() {
         let half_pi = |k: i128| {
             Expr::Mul(
