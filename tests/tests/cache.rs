@@ -271,3 +271,61 @@ fn unchanged_input_is_not_derived_again_and_bad_entries_are_ignored() {
     }
     let _ = std::fs::remove_dir_all(&cache);
 }
+
+/// A URDF robot: editing the file alone (no source touched) rebuilds the crate, and the
+/// cache serves the old expansion only for the old file.
+#[test]
+fn an_edited_urdf_file_rebuilds_without_a_stale_entry() {
+    let urdf = |mass: &str| {
+        format!(
+            r#"<robot name="r"><link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.1 0 0"/><mass value="{mass}"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 1 0"/></joint></robot>"#
+        )
+    };
+    let main = r#"
+dyngen_macros::dynamics! {
+    robot UrdfArm { urdf: "arm.urdf", inertial: numbers }
+}
+fn main() {
+    let q = dyngen::nalgebra::SVector::<f64, 1>::new(0.0);
+    let a = UrdfArm::coefficients(&UrdfArmParams::default());
+    println!("g = {}", UrdfArm::gravity(&q, &a)[0]);
+}
+"#;
+    let manifest = MANIFEST.replace("dyngen-cache", "dyngen-cache-urdf");
+    let dir = harness::write_crate(
+        "dyngen-cache-urdf",
+        &manifest,
+        &[("src/main.rs", main.to_string()), ("arm.urdf", urdf("2"))],
+    );
+    let cache = dir.join("cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let build = |mass: f64| {
+        let out = harness::cargo(&dir)
+            .args(["run", "--color=never"])
+            .env("DYNGEN_CACHE_DIR", &cache)
+            .env_remove("DYNGEN_CACHE")
+            .output()
+            .expect("cargo runs");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let g: Option<f64> = stdout
+            .lines()
+            .find_map(|l| l.strip_prefix("g = "))
+            .and_then(|x| x.parse().ok());
+        // U = m g₀ z_c with z_c = −0.1 sin q (about y), so g(0) = −0.1 m g₀.
+        let want = -0.1 * mass * 9.81;
+        assert!(
+            out.status.success() && g.is_some_and(|g| (g - want).abs() <= 1e-12),
+            "wanted g = {want}:\n{stdout}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    build(2.0);
+    harness::write_if_changed(&dir.join("arm.urdf"), &urdf("3"));
+    build(3.0);
+    harness::write_if_changed(&dir.join("arm.urdf"), &urdf("2"));
+    build(2.0);
+}
