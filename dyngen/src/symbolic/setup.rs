@@ -325,6 +325,7 @@ fn lower_joint(
         }
     };
     let (cos_alpha, sin_alpha) = trig(&j.alpha);
+    let (com, inertia) = inertial(layout, tail, j)?;
     let opt = |e: &Option<Expr>| e.as_ref().map(&lower).transpose();
     Ok(JointPolys {
         kind: j.kind,
@@ -335,15 +336,8 @@ fn lower_joint(
         cos_alpha,
         sin_alpha,
         mass: lower(&j.mass)?,
-        com: [lower(&j.com[0])?, lower(&j.com[1])?, lower(&j.com[2])?],
-        inertia: [
-            lower(&j.inertia[0])?,
-            lower(&j.inertia[1])?,
-            lower(&j.inertia[2])?,
-            lower(&j.inertia[3])?,
-            lower(&j.inertia[4])?,
-            lower(&j.inertia[5])?,
-        ],
+        com,
+        inertia,
         viscous: opt(&j.viscous)?,
         coulomb: opt(&j.coulomb)?,
         rotor: opt(&j.rotor)?,
@@ -380,15 +374,7 @@ fn lower_general(
     chain.extend(align.iter().cloned());
     let (rot, trans) = transform(layout, tail, &chain)?;
     let (a, _) = transform(layout, tail, &align)?;
-    let com = [lower(&j.com[0])?, lower(&j.com[1])?, lower(&j.com[2])?];
-    let inertia = [
-        lower(&j.inertia[0])?,
-        lower(&j.inertia[1])?,
-        lower(&j.inertia[2])?,
-        lower(&j.inertia[3])?,
-        lower(&j.inertia[4])?,
-        lower(&j.inertia[5])?,
-    ];
+    let (com, inertia) = inertial(layout, tail, j)?;
     let (com, inertia) = placement::turn_inertial(layout, &a, &com, &inertia);
     let opt = |e: &Option<Expr>| e.as_ref().map(&lower).transpose();
     Ok(JointPolys {
@@ -407,6 +393,25 @@ fn lower_general(
         rotor: opt(&j.rotor)?,
         placement: Some(Placement { rot, trans }),
     })
+}
+
+/// A link's centre of mass and inertia `[xx, yy, zz, xy, xz, yz]` as polynomials.
+fn inertial(
+    layout: &Layout,
+    tail: &[TailVar],
+    j: &super::spec::JointSpec,
+) -> Result<(V3, [Poly; 6]), DeriveError> {
+    let lower = |e: &Expr| lower(layout, tail, e);
+    let com = [lower(&j.com[0])?, lower(&j.com[1])?, lower(&j.com[2])?];
+    let inertia = [
+        lower(&j.inertia[0])?,
+        lower(&j.inertia[1])?,
+        lower(&j.inertia[2])?,
+        lower(&j.inertia[3])?,
+        lower(&j.inertia[4])?,
+        lower(&j.inertia[5])?,
+    ];
+    Ok((com, inertia))
 }
 
 /// A product of elementary transforms, left to right, as its rotation and translation.

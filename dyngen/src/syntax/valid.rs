@@ -100,26 +100,56 @@ pub fn validate_in(robot: &Robot, dir: &std::path::Path) -> syn::Result<Validate
         let inertial = links::link_data(i + 1, link, &mut errs, &mut uses);
         joints.push(joint_spec(row.kind, dh, inertial));
     }
-    let gravity = frames::gravity(robot.gravity.as_ref(), &mut errs, &mut uses);
-    let convention = frames::convention(robot.convention.as_ref());
+    let body = Body {
+        joints,
+        convention: frames::convention(robot.convention.as_ref()),
+        default_gravity: None,
+        defaults: Vec::new(),
+        files: Vec::new(),
+    };
+    finish(robot, body, errs, uses)
+}
+
+/// The chain as a DH table or a URDF file gives it, for [`finish`].
+struct Body {
+    joints: Vec<JointSpec>,
+    convention: crate::model::Convention,
+    /// Gravity when `gravity` is omitted (`None`: `[0, 0, -g0]`).
+    default_gravity: Option<[super::spec::Expr; 3]>,
+    defaults: Vec<(String, f64)>,
+    files: Vec<std::path::PathBuf>,
+}
+
+/// The steps after the chain, the same for both: gravity, base, tool, budget and the
+/// names; then the spec.
+fn finish(
+    robot: &Robot,
+    body: Body,
+    mut errs: ErrorList,
+    mut uses: names::Uses,
+) -> syn::Result<Validated> {
+    let gravity = match (&robot.gravity, body.default_gravity) {
+        (None, Some(g)) => g,
+        _ => frames::gravity(robot.gravity.as_ref(), &mut errs, &mut uses),
+    };
     let base = frames::transforms("base", robot.base.as_ref(), &mut errs, &mut uses);
     let tool = frames::transforms("tool", robot.tool.as_ref(), &mut errs, &mut uses);
     let limits = budget::budget(robot.budget.as_ref(), &mut errs);
     let unusable = names::check_usable(robot, &mut errs);
-    names::check_one_meaning(&uses, &unusable, rows.len(), &mut errs);
+    names::check_one_meaning(&uses, &unusable, body.joints.len(), &mut errs);
     errs.finish()?;
     Ok(Validated {
         spec: RobotSpec {
             name: robot.name.to_string(),
-            joints,
+            joints: body.joints,
             gravity,
-            convention,
+            convention: body.convention,
             base,
             tool,
-            defaults: Vec::new(),
+            defaults: body.defaults,
         },
         limits,
-        files: Vec::new(),
+        files: body.files,
     })
 }
 

@@ -11,10 +11,10 @@
 use super::inertia::check_inertia;
 use super::names::Uses;
 use super::values::check_constant;
-use super::{budget, frames, names, ErrorList, Validated, MAX_JOINTS};
+use super::{finish, Body, ErrorList, Validated, MAX_JOINTS};
 use crate::model::{Convention, JointLimits, Transform};
 use crate::syntax::ast::{JointName, Robot, Value};
-use crate::syntax::spec::{Elementary, Expr, JointSpec, Ratio, RobotSpec};
+use crate::syntax::spec::{Elementary, Expr, JointSpec, Ratio};
 use crate::urdf;
 use std::path::Path;
 
@@ -68,35 +68,19 @@ pub(super) fn validate(robot: &Robot, lit: &syn::LitStr, dir: &Path) -> syn::Res
         }
         joints.push(spec);
     }
-    let mut uses = Uses::default();
-    let gravity = match &robot.gravity {
+    let body = Body {
+        joints,
+        convention: Convention::General,
         // Pinocchio's and most URDF tools' default: z up.
-        None => [
+        default_gravity: Some([
             Expr::zero(),
             Expr::zero(),
             Expr::Num(Ratio::new(-981, 100).unwrap_or(Ratio::ZERO)),
-        ],
-        Some(_) => frames::gravity(robot.gravity.as_ref(), &mut errs, &mut uses),
-    };
-    let base = frames::transforms("base", robot.base.as_ref(), &mut errs, &mut uses);
-    let tool = frames::transforms("tool", robot.tool.as_ref(), &mut errs, &mut uses);
-    let limits = budget::budget(robot.budget.as_ref(), &mut errs);
-    let unusable = names::check_usable(robot, &mut errs);
-    names::check_one_meaning(&uses, &unusable, joints.len(), &mut errs);
-    errs.finish()?;
-    Ok(Validated {
-        spec: RobotSpec {
-            name: robot.name.to_string(),
-            joints,
-            gravity,
-            convention: Convention::General,
-            base,
-            tool,
-            defaults,
-        },
-        limits,
+        ]),
+        defaults,
         files: vec![path],
-    })
+    };
+    finish(robot, body, errs, Uses::default())
 }
 
 /// The items a URDF robot gets from its file, and a DH robot's.
@@ -233,7 +217,10 @@ fn inertia_numbers(i: &urdf::Inertial) -> [Expr; 6] {
 /// A number of the file as the shortest decimal that reads back as it (exactly the
 /// `f64` where that decimal is too long for a ratio of `i128`).
 pub(crate) fn decimal(x: f64) -> Expr {
-    let r = Ratio::parse_decimal(&format!("{x:e}"))
+    // `parse_decimal` reads unsigned decimals.
+    let magnitude = Ratio::parse_decimal(&format!("{:e}", x.abs()));
+    let r = magnitude
+        .and_then(|r| if x < 0.0 { r.checked_neg() } else { Some(r) })
         .filter(|r| r.to_f64() == x)
         .or_else(|| Ratio::near_f64(x))
         .unwrap_or(Ratio::ZERO);
