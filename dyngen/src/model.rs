@@ -175,6 +175,19 @@ impl Link {
     }
 }
 
+/// A symmetric 3×3 inertia tensor's entries `[xx, yy, zz, xy, xz, yz]`, the layout of
+/// [`Link::inertia`] (the inverse of [`Link::inertia_matrix`]).
+pub fn inertia_entries(i: &nalgebra::Matrix3<f64>) -> [f64; 6] {
+    [
+        i[(0, 0)],
+        i[(1, 1)],
+        i[(2, 2)],
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 2)],
+    ]
+}
+
 /// The 4×4 identity, for [`Model::base`], [`Model::tool`] and [`Link::origin`].
 pub const IDENTITY: [[f64; 4]; 4] = [
     [1.0, 0.0, 0.0, 0.0],
@@ -272,14 +285,7 @@ impl Model {
                             a,
                             alpha,
                             com: [rc[0], rc[1], rc[2]],
-                            inertia: [
-                                i_std[(0, 0)],
-                                i_std[(1, 1)],
-                                i_std[(2, 2)],
-                                i_std[(0, 1)],
-                                i_std[(0, 2)],
-                                i_std[(1, 2)],
-                            ],
+                            inertia: inertia_entries(&i_std),
                             ..l.clone()
                         }
                     })
@@ -363,14 +369,7 @@ impl Model {
                         let c = rp * nalgebra::Vector3::from(l.com)
                             + nalgebra::Vector3::new(l.a, 0.0, 0.0);
                         let i = rp * l.inertia_matrix() * rp.transpose();
-                        let inertia = [
-                            i[(0, 0)],
-                            i[(1, 1)],
-                            i[(2, 2)],
-                            i[(0, 1)],
-                            i[(0, 2)],
-                            i[(1, 2)],
-                        ];
+                        let inertia = inertia_entries(&i);
                         general(l, origin, [c[0], c[1], c[2]], inertia)
                     })
                     .collect();

@@ -177,14 +177,7 @@ pub fn random_inertia(rng: &mut Rng) -> [f64; 6] {
     let i = r.matrix()
         * nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c))
         * r.matrix().transpose();
-    [
-        i[(0, 0)],
-        i[(1, 1)],
-        i[(2, 2)],
-        i[(0, 1)],
-        i[(0, 2)],
-        i[(1, 2)],
-    ]
+    dyngen::model::inertia_entries(&i)
 }
 
 /// Random values for parameters named by dyngen's conventions: `m*` masses,

@@ -448,14 +448,7 @@ pub(crate) mod test_models {
         let i = rot.matrix()
             * Matrix3::from_diagonal(&Vector3::new(a, b, c))
             * rot.matrix().transpose();
-        [
-            i[(0, 0)],
-            i[(1, 1)],
-            i[(2, 2)],
-            i[(0, 1)],
-            i[(0, 2)],
-            i[(1, 2)],
-        ]
+        crate::model::inertia_entries(&i)
     }
 
     /// A six-joint spatial arm with a prismatic third joint, non-zero offsets everywhere,

@@ -356,16 +356,10 @@ fn lower_general(
     j: &super::spec::JointSpec,
     previous: Option<[f64; 3]>,
 ) -> Result<JointPolys, DeriveError> {
-    let lower = |e: &Expr| lower(layout, tail, e);
-    let (zero, one) = (layout.zero(), layout.one());
-    let (cos_theta, sin_theta, d) = match j.kind {
-        JointKind::Revolute => (
-            layout.var(layout.c(i)),
-            layout.var(layout.s(i)),
-            zero.clone(),
-        ),
-        JointKind::Prismatic => (one.clone(), zero.clone(), layout.var(layout.q(i))),
-    };
+    // Its DH slots are zero (θ_i = q_i or d_i = q_i, α = a = 0), so the DH lowering
+    // gives its joint motion, mass and friction; the placement and the turned inertial
+    // data are what a general joint adds.
+    let mut lowered = lower_joint(layout, tail, i, j)?;
     let align = placement::alignment(j.axis);
     let mut chain = previous
         .map(|u| placement::inverse(&placement::alignment(u)))
@@ -374,25 +368,11 @@ fn lower_general(
     chain.extend(align.iter().cloned());
     let (rot, trans) = transform(layout, tail, &chain)?;
     let (a, _) = transform(layout, tail, &align)?;
-    let (com, inertia) = inertial(layout, tail, j)?;
-    let (com, inertia) = placement::turn_inertial(layout, &a, &com, &inertia);
-    let opt = |e: &Option<Expr>| e.as_ref().map(&lower).transpose();
-    Ok(JointPolys {
-        kind: j.kind,
-        cos_theta,
-        sin_theta,
-        d,
-        a: zero.clone(),
-        cos_alpha: one,
-        sin_alpha: zero,
-        mass: lower(&j.mass)?,
-        com,
-        inertia,
-        viscous: opt(&j.viscous)?,
-        coulomb: opt(&j.coulomb)?,
-        rotor: opt(&j.rotor)?,
-        placement: Some(Placement { rot, trans }),
-    })
+    let (com, inertia) = placement::turn_inertial(layout, &a, &lowered.com, &lowered.inertia);
+    lowered.com = com;
+    lowered.inertia = inertia;
+    lowered.placement = Some(Placement { rot, trans });
+    Ok(lowered)
 }
 
 /// A link's centre of mass and inertia `[xx, yy, zz, xy, xz, yz]` as polynomials.

@@ -698,8 +698,80 @@ impl Rng {
     }
 }
 
-#[test]
-fn random_mutations_never_panic() {
+/// Markup, names and numbers the mutations insert.
+const TOKENS: &[&str] = &[
+    "<",
+    ">",
+    "/>",
+    "\"",
+    "=",
+    " ",
+    "0",
+    "-1",
+    "1e309",
+    "nan",
+    "0 0 0",
+    "é",
+    "\n",
+    "&amp;",
+    "&bogus;",
+    "<!--",
+    "-->",
+    "<link name=\"l1\"/>",
+    "<link name=\"zz\"/>",
+    "<joint name=\"j1\" type=\"revolute\">",
+    "</joint>",
+    "</robot>",
+    "type=\"fixed\"",
+    "type=\"floating\"",
+    "type=\"continuous\"",
+    "<mimic joint=\"j1\"/>",
+    "<axis xyz=\"0 0 0\"/>",
+    "link=\"base\"",
+    "link=\"ee\"",
+    "link=\"l1\"",
+    "<inertial>",
+    "</inertial>",
+    "<mass value=\"-2\"/>",
+];
+const NUMBERS: &[&str] = &[
+    "0", "-0", "1", "-1", "0.5", "3.14159", "-2.5", "1e-300", "1e300", "-1e300", "1e308",
+];
+const VALUES: &[&str] = &[
+    "0",
+    "1",
+    "-1",
+    "0 0 0",
+    "1 0 0",
+    "0 0 -1",
+    "0.3 -0.2 1e-300",
+    "1e308 1e308 1e308",
+    "x",
+    "",
+    "nan",
+    "1 2",
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "ball",
+    "base",
+    "l1",
+    "l2",
+    "ee",
+    "tool0",
+    "f1",
+    "f2",
+    "j1",
+    "j2",
+    "slide_finger",
+];
+
+/// The file the mutations start from: the arm with an end effector and two fingers,
+/// one of them a mimic joint about a tilted axis.
+fn mutation_seed() -> Vec<char> {
     let fingers = format!(
         "{}{}{}{}",
         link("f1", Some((0.5, "0 0 0"))),
@@ -719,76 +791,61 @@ fn random_mutations_never_panic() {
             "<origin rpy=\"0 0.5 0\"/><axis xyz=\"1 1 0\"/><mimic joint=\"slide_finger\"/>"
         ),
     );
-    let seed: Vec<char> = arm_with_end_effector(&fingers).chars().collect();
-    let tokens = [
-        "<",
-        ">",
-        "/>",
-        "\"",
-        "=",
-        " ",
-        "0",
-        "-1",
-        "1e309",
-        "nan",
-        "0 0 0",
-        "é",
-        "\n",
-        "&amp;",
-        "&bogus;",
-        "<!--",
-        "-->",
-        "<link name=\"l1\"/>",
-        "<link name=\"zz\"/>",
-        "<joint name=\"j1\" type=\"revolute\">",
-        "</joint>",
-        "</robot>",
-        "type=\"fixed\"",
-        "type=\"floating\"",
-        "type=\"continuous\"",
-        "<mimic joint=\"j1\"/>",
-        "<axis xyz=\"0 0 0\"/>",
-        "link=\"base\"",
-        "link=\"ee\"",
-        "link=\"l1\"",
-        "<inertial>",
-        "</inertial>",
-        "<mass value=\"-2\"/>",
-    ];
-    let numbers = [
-        "0", "-0", "1", "-1", "0.5", "3.14159", "-2.5", "1e-300", "1e300", "-1e300", "1e308",
-    ];
-    let values = [
-        "0",
-        "1",
-        "-1",
-        "0 0 0",
-        "1 0 0",
-        "0 0 -1",
-        "0.3 -0.2 1e-300",
-        "1e308 1e308 1e308",
-        "x",
-        "",
-        "nan",
-        "1 2",
-        "revolute",
-        "continuous",
-        "prismatic",
-        "fixed",
-        "floating",
-        "planar",
-        "ball",
-        "base",
-        "l1",
-        "l2",
-        "ee",
-        "tool0",
-        "f1",
-        "f2",
-        "j1",
-        "j2",
-        "slide_finger",
-    ];
+    arm_with_end_effector(&fingers).chars().collect()
+}
+
+/// One random edit of `text` at a random place: a cut, an inserted token, a changed
+/// character, a copied run, or (always, when `values_only`) an attribute's value
+/// replaced, which keeps the XML well-formed so that the later steps see it.
+fn mutate(text: &mut Vec<char>, rng: &mut Rng, values_only: bool) {
+    let at = rng.below(text.len() + 1);
+    let len = 1 + rng.below(12);
+    let end = (at + len).min(text.len());
+    match if values_only { 4 } else { rng.below(5) } {
+        0 => {
+            text.drain(at..end);
+        }
+        1 => {
+            let t = TOKENS[rng.below(TOKENS.len())];
+            text.splice(at..at, t.chars());
+        }
+        2 => {
+            if let Some(c) = text.get_mut(at) {
+                *c = ['<', '>', '"', '/', ' ', '1', '.', '-', 'e', 'x', '\0', '\t'][rng.below(12)];
+            }
+        }
+        3 => {
+            let copy: Vec<char> = text[at..end].to_vec();
+            let to = rng.below(text.len() + 1);
+            text.splice(to..to, copy);
+        }
+        // An attribute's value replaced: the XML stays well-formed, so these
+        // reach the later steps.
+        _ => {
+            let quotes: Vec<usize> = (0..text.len()).filter(|&i| text[i] == '"').collect();
+            let k = rng.below(quotes.len() / 2) * 2;
+            if let (Some(&a), Some(&b)) = (quotes.get(k), quotes.get(k + 1)) {
+                let old: String = text[a + 1..b].iter().collect();
+                let numeric = old.split_whitespace().all(|w| w.parse::<f64>().is_ok());
+                // Numbers become other numbers (most of the time), names other names.
+                let new = if numeric && rng.below(4) > 0 {
+                    let words: Vec<&str> = old
+                        .split_whitespace()
+                        .map(|_| NUMBERS[rng.below(NUMBERS.len())])
+                        .collect();
+                    words.join(" ")
+                } else {
+                    VALUES[rng.below(VALUES.len())].to_string()
+                };
+                text.splice(a + 1..b, new.chars());
+            }
+        }
+    }
+}
+
+#[test]
+fn random_mutations_never_panic() {
+    let seed = mutation_seed();
     let locks = [
         lock(&[]),
         lock(&[]),
@@ -813,50 +870,7 @@ fn random_mutations_never_panic() {
         // that the later steps see them; the others also break the markup.
         let values_only = round % 2 == 0;
         for _ in 0..1 + rng.below(3) {
-            let at = rng.below(text.len() + 1);
-            let len = 1 + rng.below(12);
-            let end = (at + len).min(text.len());
-            match if values_only { 4 } else { rng.below(5) } {
-                0 => {
-                    text.drain(at..end);
-                }
-                1 => {
-                    let t = tokens[rng.below(tokens.len())];
-                    text.splice(at..at, t.chars());
-                }
-                2 => {
-                    if let Some(c) = text.get_mut(at) {
-                        *c = ['<', '>', '"', '/', ' ', '1', '.', '-', 'e', 'x', '\0', '\t']
-                            [rng.below(12)];
-                    }
-                }
-                3 => {
-                    let copy: Vec<char> = text[at..end].to_vec();
-                    let to = rng.below(text.len() + 1);
-                    text.splice(to..to, copy);
-                }
-                // An attribute's value replaced: the XML stays well-formed, so these
-                // reach the later steps.
-                _ => {
-                    let quotes: Vec<usize> = (0..text.len()).filter(|&i| text[i] == '"').collect();
-                    let k = rng.below(quotes.len() / 2) * 2;
-                    if let (Some(&a), Some(&b)) = (quotes.get(k), quotes.get(k + 1)) {
-                        let old: String = text[a + 1..b].iter().collect();
-                        let numeric = old.split_whitespace().all(|w| w.parse::<f64>().is_ok());
-                        // Numbers become other numbers (most of the time), names other names.
-                        let new = if numeric && rng.below(4) > 0 {
-                            let words: Vec<&str> = old
-                                .split_whitespace()
-                                .map(|_| numbers[rng.below(numbers.len())])
-                                .collect();
-                            words.join(" ")
-                        } else {
-                            values[rng.below(values.len())].to_string()
-                        };
-                        text.splice(a + 1..b, new.chars());
-                    }
-                }
-            }
+            mutate(&mut text, &mut rng, values_only);
         }
         let text: String = text.into_iter().collect();
         let options = opts(
