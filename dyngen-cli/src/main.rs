@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! dyngen FILE [--format text|latex|markdown] [--show LIST] [--entry NAME]... [-o OUT]
-//!        [--emit-rs OUT.rs] [--last-joint NAME]
+//!        [--emit-rs OUT.rs] [--last-joint NAME] [--derivatives]
 //! ```
 //!
 //! FILE is a description, or a URDF file (`.urdf`): then the robot is
@@ -40,6 +40,8 @@ options:
                                 emits (builds with the dyngen runtime alone, no Symbolica);
                                 with it, nothing is printed unless --show or --entry asks
   --last-joint NAME             with a URDF file: the chain's last moving joint
+  --derivatives                 also derive and emit the derivative functions (as
+                                `derivatives: true` in the description does)
   -h, --help                    this text
   -V, --version                 the version
 ";
@@ -55,6 +57,7 @@ struct Args {
     output: Option<String>,
     physical: bool,
     last_joint: Option<String>,
+    derivatives: bool,
 }
 
 fn parse_args(args: impl Iterator<Item = String>) -> Result<Option<Args>, String> {
@@ -96,6 +99,7 @@ fn parse_args(args: impl Iterator<Item = String>) -> Result<Option<Args>, String
             "--emit-rs" => out.emit_rs = Some(value("--emit-rs")?),
             "--physical" => out.physical = true,
             "--last-joint" => out.last_joint = Some(value("--last-joint")?),
+            "--derivatives" => out.derivatives = true,
             "-o" | "--output" => out.output = Some(value("--output")?),
             s if s.starts_with('-') && s != "-" => return Err(format!("unknown option `{s}`")),
             _ => {
@@ -153,7 +157,9 @@ fn run(args: &Args) -> Result<(), String> {
     } else {
         text
     };
-    let desc = dyngen::syntax::parse_str_in(&text, dir).map_err(|e| located(path, &text, &e))?;
+    let mut desc =
+        dyngen::syntax::parse_str_in(&text, dir).map_err(|e| located(path, &text, &e))?;
+    desc.spec.derivatives |= args.derivatives;
     let default = dyngen::symbolic::Budget::default();
     let budget = dyngen::symbolic::Budget {
         max_terms: desc.limits.terms.unwrap_or(default.max_terms),

@@ -42,8 +42,8 @@ pub mod trig;
 #[cfg(feature = "parser")]
 pub mod urdf;
 
-pub use dynamics::Dynamics;
-pub use linalg::NotPositiveDefinite;
+pub use dynamics::{Derivatives, Dynamics, ForwardDerivatives};
+pub use linalg::{Ldlt, NotPositiveDefinite};
 #[cfg(any(feature = "std", feature = "alloc"))]
 pub use model::Model;
 pub use model::{compose, Convention, JointKind, JointLimits, Link, Transform};

@@ -25,52 +25,87 @@ impl core::fmt::Display for NotPositiveDefinite {
 
 impl core::error::Error for NotPositiveDefinite {}
 
-/// Solves M x = b for symmetric positive-definite M by LDLᵀ (M = L D Lᵀ, L unit lower
-/// triangular), in place on copies of fixed size: d_j = M_jj − Σ_{k<j} L_jk² d_k,
-/// L_ij = (M_ij − Σ_{k<j} L_ik L_jk d_k) / d_j, then forward and back substitution.
+/// Solves M x = b for symmetric positive-definite M by LDLᵀ ([`Ldlt`]).
 pub fn solve_ldlt<T: RealField + Copy, const N: usize>(
     m: &SMatrix<T, N, N>,
     b: &SVector<T, N>,
 ) -> Result<SVector<T, N>, NotPositiveDefinite> {
-    let mut l = *m;
-    let mut d = SVector::<T, N>::zeros();
-    for j in 0..N {
-        let mut dj = l[(j, j)];
-        for k in 0..j {
-            dj -= l[(j, k)] * l[(j, k)] * d[k];
-        }
-        // `!(dj > 0)` also catches NaN, which a `<=` test would let through.
-        #[allow(clippy::neg_cmp_op_on_partial_ord)]
-        if !(dj > T::zero()) {
-            let pivot = nalgebra::try_convert::<T, f64>(dj).unwrap_or(f64::NAN);
-            return Err(NotPositiveDefinite { index: j, pivot });
-        }
-        d[j] = dj;
-        for i in j + 1..N {
-            let mut lij = l[(i, j)];
+    Ok(Ldlt::new(m)?.solve(b))
+}
+
+/// The factorisation M = L D Lᵀ of a symmetric positive-definite matrix (L unit lower
+/// triangular, D diagonal), of fixed size: d_j = M_jj − Σ_{k<j} L_jk² d_k,
+/// L_ij = (M_ij − Σ_{k<j} L_ik L_jk d_k) / d_j. Factor once, solve many right-hand
+/// sides.
+#[derive(Clone, Copy, Debug)]
+pub struct Ldlt<T, const N: usize> {
+    /// L below the diagonal (the rest is M's).
+    l: SMatrix<T, N, N>,
+    /// The pivots d_j.
+    d: SVector<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
+    /// Factors `m` (only its lower triangle is read); an error at the first pivot
+    /// that is not positive (or not finite).
+    pub fn new(m: &SMatrix<T, N, N>) -> Result<Self, NotPositiveDefinite> {
+        let mut l = *m;
+        let mut d = SVector::<T, N>::zeros();
+        for j in 0..N {
+            let mut dj = l[(j, j)];
             for k in 0..j {
-                lij -= l[(i, k)] * l[(j, k)] * d[k];
+                dj -= l[(j, k)] * l[(j, k)] * d[k];
             }
-            l[(i, j)] = lij / dj;
+            // `!(dj > 0)` also catches NaN, which a `<=` test would let through.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(dj > T::zero()) {
+                let pivot = nalgebra::try_convert::<T, f64>(dj).unwrap_or(f64::NAN);
+                return Err(NotPositiveDefinite { index: j, pivot });
+            }
+            d[j] = dj;
+            for i in j + 1..N {
+                let mut lij = l[(i, j)];
+                for k in 0..j {
+                    lij -= l[(i, k)] * l[(j, k)] * d[k];
+                }
+                l[(i, j)] = lij / dj;
+            }
         }
+        Ok(Ldlt { l, d })
     }
-    let mut x = *b;
-    for i in 0..N {
-        for k in 0..i {
-            let v = l[(i, k)] * x[k];
-            x[i] -= v;
+
+    /// x = M⁻¹ b: forward substitution with L, the pivots, back substitution with Lᵀ.
+    pub fn solve(&self, b: &SVector<T, N>) -> SVector<T, N> {
+        self.solve_matrix(b)
+    }
+
+    /// X = M⁻¹ B, column by column.
+    pub fn solve_matrix<const C: usize>(&self, b: &SMatrix<T, N, C>) -> SMatrix<T, N, C> {
+        let mut x = *b;
+        for c in 0..C {
+            for i in 0..N {
+                for k in 0..i {
+                    let v = self.l[(i, k)] * x[(k, c)];
+                    x[(i, c)] -= v;
+                }
+            }
+            for i in 0..N {
+                x[(i, c)] /= self.d[i];
+            }
+            for i in (0..N).rev() {
+                for k in i + 1..N {
+                    let v = self.l[(k, i)] * x[(k, c)];
+                    x[(i, c)] -= v;
+                }
+            }
         }
+        x
     }
-    for i in 0..N {
-        x[i] /= d[i];
+
+    /// M⁻¹.
+    pub fn inverse(&self) -> SMatrix<T, N, N> {
+        self.solve_matrix(&SMatrix::<T, N, N>::identity())
     }
-    for i in (0..N).rev() {
-        for k in i + 1..N {
-            let v = l[(k, i)] * x[k];
-            x[i] -= v;
-        }
-    }
-    Ok(x)
 }
 
 #[cfg(test)]
@@ -89,5 +124,20 @@ mod tests {
         assert!(e.pivot < 0.0);
         let nan = nalgebra::Matrix2::new(f64::NAN, 0.0, 0.0, 1.0);
         assert!(solve_ldlt(&nan, &nalgebra::Vector2::new(1.0, 1.0)).is_err());
+    }
+
+    #[test]
+    fn factors_once_for_many_right_hand_sides() {
+        let m = nalgebra::Matrix3::new(4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0);
+        let f = Ldlt::new(&m).unwrap();
+        let inv = f.inverse();
+        assert!((m * inv - nalgebra::Matrix3::identity()).norm() < 1e-14);
+        assert!((inv - inv.transpose()).norm() < 1e-15);
+        let b = nalgebra::Matrix3x2::new(1.0, 0.0, -2.0, 1.0, 0.5, 3.0);
+        assert!((m * f.solve_matrix(&b) - b).norm() < 1e-14);
+        // The lower triangle alone is read: an upper one that disagrees changes nothing.
+        let mut lower = m;
+        lower[(0, 2)] = 99.0;
+        assert_eq!(Ldlt::new(&lower).unwrap().inverse(), inv);
     }
 }

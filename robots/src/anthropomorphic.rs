@@ -6,6 +6,7 @@ use dyngen_macros::dynamics;
 dynamics! {
     /// The anthropomorphic 3R arm: joint 1 about the vertical, joints 2 and 3 parallel.
     pub robot Anthropomorphic3R {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1, d: 0, a: 0,  alpha: 90deg },

@@ -10,6 +10,7 @@ dynamics! {
     /// A curved-wrist 6R arm: shoulder, elbow and three wrist joints whose axes meet at
     /// 55° instead of 90°. Gravity g₀ acts along −z₀.
     pub robot CurvedWrist {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1,          d: 0.2755,  a: 0,    alpha: 90deg },

@@ -7,6 +7,7 @@ use dyngen_macros::dynamics;
 dynamics! {
     /// The cylindrical arm: θ₁ about the vertical, then lift d₂ and reach d₃.
     pub robot Cylindrical {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute  { theta: q1, d: d1, a: 0, alpha: 0 },

@@ -7,6 +7,7 @@ use dyngen_macros::dynamics;
 dynamics! {
     /// The Panda: a 7-joint redundant arm in modified DH (row i holds α_(i−1), a_(i−1)).
     pub robot Panda {
+        derivatives: true,
         convention: modified,
         gravity: [0, 0, -g0],
         joints: [

@@ -5,6 +5,7 @@
 dyngen_macros::dynamics! {
     /// The planar 2R arm (vertical plane, gravity g₀ along −y₀), fully symbolic.
     pub robot Planar2R {
+        derivatives: true,
         gravity: [0, -g0, 0],
         joints: [
             revolute { theta: q1, d: 0, a: l1, alpha: 0 },

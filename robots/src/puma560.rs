@@ -9,6 +9,7 @@ use dyngen_macros::dynamics;
 dynamics! {
     /// The PUMA 560: six revolute joints, spherical wrist; gravity g₀ along −z₀.
     pub robot Puma560 {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1, d: d1, a: 0,  alpha: 90deg },

@@ -7,6 +7,7 @@ use dyngen_macros::dynamics;
 dynamics! {
     /// The SCARA: RRPR, all joint axes vertical; α₂ = 180° flips z for the quill.
     pub robot Scara {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute  { theta: q1, d: d1, a: l1, alpha: 0 },

@@ -13,6 +13,7 @@ dynamics! {
     /// The Stanford arm: revolute, revolute, prismatic, and a spherical wrist of
     /// three revolute joints. Gravity g₀ acts along −z₀.
     pub robot Stanford {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute  { theta: q1,        d: d1, a: 0,  alpha: -90deg },

@@ -7,6 +7,7 @@ use dyngen_macros::dynamics;
 dynamics! {
     /// The UR5: six revolute joints, shoulder and elbow parallel, three-axis wrist.
     pub robot Ur5 {
+        derivatives: true,
         gravity: [0, 0, -g0],
         joints: [
             revolute { theta: q1, d: d1, a: 0,  alpha: 90deg },

@@ -9,17 +9,17 @@ dynamics! {
     /// its right angles as `1.57079632679`, which `snap: 1e-9` makes exact (a change of
     /// 5·10⁻¹² rad per angle; without it the rotations are dense and τ costs about twice
     /// the operations).
-    pub robot Ur5Urdf { urdf: "../tests/data/urdf/ur5_robot.urdf", snap: 1e-9 }
+    pub robot Ur5Urdf { urdf: "../tests/data/urdf/ur5_robot.urdf", snap: 1e-9, derivatives: true }
 }
 
 dynamics! {
     /// The Franka Emika Panda from `panda.urdf` (7R): the chain to `panda_joint7`, the
     /// hand and both fingers (held at 0) merged into link 7.
-    pub robot PandaUrdf { urdf: "../tests/data/urdf/panda.urdf", last_joint: panda_joint7 }
+    pub robot PandaUrdf { urdf: "../tests/data/urdf/panda.urdf", last_joint: panda_joint7, derivatives: true }
 }
 
 dynamics! {
     /// The Unitree Z1 from `z1.urdf` (6R; axes z, y, y, y, z, x): the chain to `joint6`,
     /// the gripper held at 0 and merged into link 6.
-    pub robot Z1 { urdf: "../tests/data/urdf/z1.urdf", last_joint: joint6 }
+    pub robot Z1 { urdf: "../tests/data/urdf/z1.urdf", last_joint: joint6, derivatives: true }
 }

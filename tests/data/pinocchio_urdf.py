@@ -26,6 +26,12 @@ Per state: tau = rnea(q, qd, qdd); M = crba(q) with its lower triangle copied fr
 upper one (the C++ crba fills only the upper triangle; the Python binding of 4.1.0
 already returns it symmetric, so the copy changes nothing there);
 g = computeGeneralizedGravity(q); c = nonLinearEffects(q, qd) - g = C(q, qd) qd.
+
+Derivatives (Carpentier & Mansard's analytical algorithms, independent of dyngen's
+symbolic ones): dtau_dq, dtau_dqd = computeRNEADerivatives(q, qd, qdd); dqdd_dq,
+dqdd_dqd, Minv = computeABADerivatives(q, qd, tau) (Minv with its lower triangle copied
+from the upper one, as for M); dg_dq = computeGeneralizedGravityDerivatives(q). Each is
+checked against a central difference of rnea/aba before it is written.
 """
 import hashlib
 import importlib.metadata as md
@@ -157,6 +163,34 @@ def check_state(model, data, q, qd, qdd, tau, M, g, c):
     assert np.max(np.abs(c2 - c)) <= 1e-10 * scale, "c != rnea(q, qd, 0) - g"
 
 
+def derivatives(model, data, q, qd, qdd, tau):
+    """Pinocchio's analytical derivatives at the state, each checked against a central
+    difference of rnea or aba (revolute and prismatic joints only: q + h e_k is a
+    configuration)."""
+    n = model.nv
+    dq, dqd, _ = pin.computeRNEADerivatives(model, data, q, qd, qdd)
+    dq, dqd = dq.copy(), dqd.copy()
+    aq, aqd, minv = pin.computeABADerivatives(model, data, q, qd, tau)
+    aq, aqd, minv = aq.copy(), aqd.copy(), minv.copy()
+    minv = np.triu(minv) + np.triu(minv, 1).T
+    dg = pin.computeGeneralizedGravityDerivatives(model, data, q).copy()
+    h = 1e-6
+    for k in range(n):
+        e = np.zeros(n)
+        e[k] = h
+        fd = (pin.rnea(model, data, q + e, qd, qdd) - pin.rnea(model, data, q - e, qd, qdd)) / (2 * h)
+        assert np.max(np.abs(fd - dq[:, k])) <= 1e-5 * max(1.0, np.max(np.abs(dq))), "dtau/dq"
+        fd = (pin.rnea(model, data, q, qd + e, qdd) - pin.rnea(model, data, q, qd - e, qdd)) / (2 * h)
+        assert np.max(np.abs(fd - dqd[:, k])) <= 1e-5 * max(1.0, np.max(np.abs(dqd))), "dtau/dqd"
+        fd = (pin.aba(model, data, q + e, qd, tau) - pin.aba(model, data, q - e, qd, tau)) / (2 * h)
+        assert np.max(np.abs(fd - aq[:, k])) <= 1e-5 * max(1.0, np.max(np.abs(aq))), "dqdd/dq"
+        fd = (pin.computeGeneralizedGravity(model, data, q + e)
+              - pin.computeGeneralizedGravity(model, data, q - e)) / (2 * h)
+        assert np.max(np.abs(fd - dg[:, k])) <= 1e-5 * max(1.0, np.max(np.abs(dg))), "dg/dq"
+    return {"dtau_dq": dq, "dtau_dqd": dqd, "dqdd_dq": aq, "dqdd_dqd": aqd, "Minv": minv,
+            "dg_dq": dg}
+
+
 def fixture(name, urdf, package_path, last_joint, seed, robots):
     path = os.path.join(HERE, "urdf", urdf)
     digest = sha256(path)
@@ -201,8 +235,10 @@ def fixture(name, urdf, package_path, last_joint, seed, robots):
         g = pin.computeGeneralizedGravity(model, data, qp).copy()
         c = pin.nonLinearEffects(model, data, qp, qd).copy() - g
         check_state(model, data, qp, qd, qdd, tau, M, g, c)
+        d = derivatives(model, data, qp, qd, qdd, tau)
         states.append({"q": floats(q), "qd": floats(qd), "qdd": floats(qdd), "tau": floats(tau),
-                       "M": matrix(M), "g": floats(g), "c": floats(c)})
+                       "M": matrix(M), "g": floats(g), "c": floats(c),
+                       **{k: matrix(v) for k, v in d.items()}})
 
     Y0 = model.inertias[0]
     out = {

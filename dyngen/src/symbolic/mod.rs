@@ -131,6 +131,19 @@ pub struct Programs {
     /// dynamics; `None` where the Newton–Euler form does not apply or where it is no
     /// smaller than `mass` and `nonlinear_effects` apart.
     pub forward: Option<optimize::Program>,
+    /// The derivative programs, where the description asks for them
+    /// (`derivatives: true`).
+    pub derivatives: Option<DerivativePrograms>,
+}
+
+/// The programs of the derivative functions (outputs row-major; entry (i, j) of a
+/// Jacobian is ∂y_i/∂x_j).
+#[derive(Clone, Debug, Default)]
+pub struct DerivativePrograms {
+    /// ∂τ/∂q (N² outputs), ∂τ/∂q̇ (N²), then τ (N), all without friction.
+    pub inverse: optimize::Program,
+    /// ∂g/∂q (N² outputs), symmetric.
+    pub gravity: optimize::Program,
 }
 
 impl Derivation {
@@ -636,9 +649,64 @@ fn emitted_programs(
         inverse_dynamics_direct,
         regressor: newton_euler::regressor_program(setup, dyn_coefficients, coefficients.len()),
         forward,
+        derivatives: None,
     };
     lap("c, g programs");
-    Ok(programs)
+    if !setup.derivatives {
+        return Ok(programs);
+    }
+    let derivatives = derivative_programs(setup, l2, dyn_coefficients, in_a, cvec)?;
+    lap("derivative programs");
+    Ok(Programs {
+        derivatives: Some(derivatives),
+        ..programs
+    })
+}
+
+/// ∂τ/∂(q, q̇) with τ, and ∂g/∂q: by forward differentiation of the Newton–Euler
+/// programs' graphs, or where that form does not apply (parameters inside sines and
+/// cosines) from the expanded entries, differentiated and optimised.
+fn derivative_programs(
+    setup: &setup::Setup,
+    l2: &Layout,
+    dyn_coefficients: &[Poly],
+    in_a: &LinearInA,
+    cvec: &[Poly],
+) -> Result<DerivativePrograms, DeriveError> {
+    let n = l2.n;
+    let inverse = match newton_euler::derivatives_program(setup, dyn_coefficients, l2.tail) {
+        Some(p) => p,
+        None => {
+            // τ without friction = M q̈ + c + g, expanded.
+            let tau: Vec<Poly> = (0..n)
+                .map(|i| {
+                    let mut e = &cvec[i] + &in_a.gravity[i];
+                    for j in 0..n {
+                        e = &e + &(&in_a.mass[i * n + j] * &l2.var(l2.qdd(j)));
+                    }
+                    e
+                })
+                .collect();
+            let mut outs = Vec::with_capacity(2 * n * n + n);
+            for t in &tau {
+                outs.extend((0..n).map(|j| l2.d_dq(t, j)));
+            }
+            for t in &tau {
+                outs.extend((0..n).map(|j| t.derivative(l2.qd(j))));
+            }
+            outs.extend(tau);
+            optimize::program(l2, &outs)?
+        }
+    };
+    let hessian: Vec<Poly> = (0..n * n)
+        .map(|k| l2.d_dq(&in_a.gravity[k / n], k % n))
+        .collect();
+    let gravity = ne_or_expanded(
+        l2,
+        newton_euler::gravity_derivative_program(setup, dyn_coefficients, l2.tail),
+        &hessian,
+    )?;
+    Ok(DerivativePrograms { inverse, gravity })
 }
 
 /// τ, c = C q̇, g and c + g as customised Newton–Euler programs; `None` where that

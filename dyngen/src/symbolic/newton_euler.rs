@@ -360,34 +360,47 @@ impl Graph {
 
     /// ∂root/∂x_var by forward differentiation of the graph (memoised per variable).
     fn derivative(&mut self, root: Id, var: usize, memo: &mut HashMap<Id, Id>) -> Id {
+        self.derivative_along(root, &[(var, ONE)], memo)
+    }
+
+    /// The derivative of `root` along a direction in which variable v changes at the
+    /// rate `seeds[v]` (a node; the variables not listed do not change), by forward
+    /// differentiation of the graph, memoised per direction: for q_j of a revolute
+    /// joint, ṡ_j = c_j and ċ_j = −s_j.
+    fn derivative_along(
+        &mut self,
+        root: Id,
+        seeds: &[(usize, Id)],
+        memo: &mut HashMap<Id, Id>,
+    ) -> Id {
         if let Some(d) = memo.get(&root) {
             return *d;
         }
         let d = match self.nodes[root.0 as usize].clone() {
             Node::Const(_) => ZERO,
-            Node::Var(v) => {
-                if v == var {
-                    ONE
-                } else {
-                    ZERO
-                }
-            }
+            Node::Var(v) => seeds
+                .iter()
+                .find(|(s, _)| *s == v)
+                .map_or(ZERO, |(_, rate)| *rate),
             Node::Add(a, b) => {
-                let (da, db) = (self.derivative(a, var, memo), self.derivative(b, var, memo));
+                let da = self.derivative_along(a, seeds, memo);
+                let db = self.derivative_along(b, seeds, memo);
                 self.add(da, db)
             }
             Node::Sub(a, b) => {
-                let (da, db) = (self.derivative(a, var, memo), self.derivative(b, var, memo));
+                let da = self.derivative_along(a, seeds, memo);
+                let db = self.derivative_along(b, seeds, memo);
                 self.sub(da, db)
             }
             Node::Mul(a, b) => {
-                let (da, db) = (self.derivative(a, var, memo), self.derivative(b, var, memo));
+                let da = self.derivative_along(a, seeds, memo);
+                let db = self.derivative_along(b, seeds, memo);
                 let l = self.mul(da, b);
                 let r = self.mul(a, db);
                 self.add(l, r)
             }
             Node::Neg(a) => {
-                let da = self.derivative(a, var, memo);
+                let da = self.derivative_along(a, seeds, memo);
                 self.neg(da)
             }
         };
@@ -890,6 +903,85 @@ pub fn matrix_program(
             }
         }
         m
+    })
+}
+
+/// The rates of the configuration variables along q_j: (s_j, c_j) turn at (c_j, −s_j)
+/// for a revolute joint; q_j itself moves for a prismatic one.
+fn q_direction(ne: &mut Ne, j: usize) -> Vec<(usize, Id)> {
+    let l = ne.l;
+    match l.kinds[j] {
+        JointKind::Revolute => {
+            let (s, c) = (ne.g.var(l.s(j)), ne.g.var(l.c(j)));
+            let minus_s = ne.g.neg(s);
+            vec![(l.s(j), c), (l.c(j), minus_s)]
+        }
+        JointKind::Prismatic => vec![(l.q(j), ONE)],
+    }
+}
+
+/// ∂τ/∂q and ∂τ/∂q̇ (N² outputs each, row-major: entry (i, j) is ∂τ_i/∂x_j), then τ
+/// (N outputs), all without friction, by forward differentiation of the Newton–Euler
+/// τ's graph along each q_j and q̇_j: the derivatives share the forward pass's nodes
+/// with τ and with each other. `None` as for [`program`].
+pub fn derivatives_program(
+    setup: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+) -> Option<Program> {
+    let l = &setup.layout;
+    let all = Terms {
+        velocity: true,
+        acceleration: true,
+        gravity: true,
+    };
+    smallest(setup, coefficients, a_start, true, |ne| {
+        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, all);
+        let tau = taus(ne, &links, setup.convention);
+        let n = tau.len();
+        let mut outs = vec![ZERO; 2 * n * n];
+        for j in 0..n {
+            let along_q = q_direction(ne, j);
+            let along_qd = [(l.qd(j), ONE)];
+            let (mut memo_q, mut memo_qd) = (HashMap::default(), HashMap::default());
+            for i in 0..n {
+                outs[i * n + j] = ne.g.derivative_along(tau[i], &along_q, &mut memo_q);
+                outs[n * n + i * n + j] = ne.g.derivative_along(tau[i], &along_qd, &mut memo_qd);
+            }
+        }
+        outs.extend(tau);
+        outs
+    })
+}
+
+/// ∂g/∂q (N² outputs, row-major), the Hessian of the potential energy: the upper
+/// triangle by forward differentiation of the gravity-only Newton–Euler τ along each
+/// q_j, mirrored. `None` as for [`program`].
+pub fn gravity_derivative_program(
+    setup: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+) -> Option<Program> {
+    let gravity = Terms {
+        velocity: false,
+        acceleration: false,
+        gravity: true,
+    };
+    smallest(setup, coefficients, a_start, true, |ne| {
+        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, gravity);
+        let g = taus(ne, &links, setup.convention);
+        let n = g.len();
+        let mut outs = vec![ZERO; n * n];
+        for j in 0..n {
+            let along_q = q_direction(ne, j);
+            let mut memo = HashMap::default();
+            for i in 0..=j {
+                let d = ne.g.derivative_along(g[i], &along_q, &mut memo);
+                outs[i * n + j] = d;
+                outs[j * n + i] = d;
+            }
+        }
+        outs
     })
 }
 

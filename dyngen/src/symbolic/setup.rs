@@ -73,6 +73,8 @@ pub struct Setup {
     /// The recursion: standard DH, or modified DH, which general joints use too (with
     /// their [`JointPolys::placement`]).
     pub convention: crate::model::Convention,
+    /// Whether the derivative programs are wanted (`derivatives: true`).
+    pub derivatives: bool,
 }
 
 /// A constant angle: `Some(k)` when it equals k·π/2 exactly.
@@ -234,6 +236,7 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
         joints,
         gravity,
         convention,
+        derivatives: spec.derivatives,
     })
 }
 

@@ -14,6 +14,7 @@
 //!          | 'last_joint' ':' name  |  'lock' ':' '{' name ':' value, ... '}'
 //!          | 'inertial' ':' ('parameters' | 'numbers')  |  'snap' ':' value
 //!          | 'unchecked' ':' 'inertia'
+//!          | 'derivatives' ':' ('true' | 'false')  (emit the derivative functions)
 //! name    := Ident | LitStr                 (a joint of the URDF file)
 //! transform := ('rotx' | 'roty' | 'rotz') '(' value ')' | 'trans' '(' value ',' value ',' value ')'
 //! joint   := ('revolute' | 'prismatic') '{' field (',' field)* ','? '}'
@@ -48,6 +49,7 @@ pub const ITEMS: &[&str] = &[
     "inertial",
     "snap",
     "unchecked",
+    "derivatives",
 ];
 /// The items that only a URDF robot takes.
 pub const URDF_ITEMS: &[&str] = &["last_joint", "lock", "inertial", "snap", "unchecked"];
@@ -178,4 +180,6 @@ pub struct Robot {
     pub snap: Option<Value>,
     /// `unchecked: inertia` (a URDF robot: no physical checks of its inertias).
     pub unchecked: Option<syn::Ident>,
+    /// `derivatives: true | false`: whether the derivative functions are emitted.
+    pub derivatives: Option<syn::Ident>,
 }

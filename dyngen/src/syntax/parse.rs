@@ -124,6 +124,7 @@ impl Parse for Robot {
             inertial: None,
             snap: None,
             unchecked: None,
+            derivatives: None,
         };
         while !body.is_empty() {
             let key = item_key(&body)?;
@@ -211,6 +212,13 @@ fn item(body: ParseStream, key: &Ident, robot: &mut Robot) -> syn::Result<()> {
         "snap" => once(&mut robot.snap, key, || parse_value(body)),
         "unchecked" => once(&mut robot.unchecked, key, || {
             parse_word(body, &["inertia"], "`unchecked: inertia`")
+        }),
+        "derivatives" => once(&mut robot.derivatives, key, || {
+            parse_word(
+                body,
+                &["true", "false"],
+                "`derivatives: true` (emit ∂τ/∂q, ∂τ/∂q̇, ∂q̈/∂(q, q̇, τ) and ∂g/∂q) or `derivatives: false`",
+            )
         }),
         _ => once(&mut robot.budget, key, || parse_budget(body)),
     }

@@ -497,6 +497,10 @@ pub struct RobotSpec {
     /// Default values of parameters (a URDF file's inertial data); the parameter struct
     /// implements `Default` with them when every parameter has one.
     pub defaults: Vec<(String, f64)>,
+    /// Whether the derivative functions (∂τ/∂q, ∂τ/∂q̇, ∂q̈/∂(q, q̇, τ), ∂g/∂q) are
+    /// derived and emitted (`derivatives: true`; off by default, since they add build
+    /// time).
+    pub derivatives: bool,
 }
 
 impl RobotSpec {

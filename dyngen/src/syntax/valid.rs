@@ -147,6 +147,7 @@ fn finish(
             base,
             tool,
             defaults: body.defaults,
+            derivatives: robot.derivatives.as_ref().is_some_and(|w| w == "true"),
         },
         limits,
         files: body.files,

@@ -162,6 +162,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
             &[]
         },
     ));
+    more.extend(super::derivatives::items(d, model, &mut f));
     Functions {
         dynamics,
         more,

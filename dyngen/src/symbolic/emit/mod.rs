@@ -10,11 +10,14 @@
 //!   generic over the scalar and CPU-dispatched ([`dispatch`]); their bodies are
 //!   optimised programs lowered by [`program`], or [`body`]'s monomial-CSE bodies;
 //! - [`numeric_model`]: `model(p)`, the same robot for `dyngen::numeric`;
+//! - [`derivatives`]: with `derivatives: true`, ∂τ/∂(q, q̇), ∂g/∂q and ∂q̈/∂(q, q̇, τ),
+//!   and `impl dyngen::Derivatives<N, K>`;
 //! - [`trait_impl`]: `impl dyngen::Dynamics<N, K>`.
 
 pub mod body;
 pub mod coefficients;
 pub mod constants;
+pub mod derivatives;
 pub mod dispatch;
 pub mod formulas;
 pub mod functions;
@@ -73,6 +76,7 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
     let coefficients_fn = coefficients.function(d, model, params);
     let model_fn = numeric_model::function(d, params);
     let trait_impl = trait_impl::items(d, names);
+    let derivatives_impl = derivatives::trait_impl(d, names);
     let allow = quote!(#[allow(unused_variables, unused_parens, unused_mut, unused_assignments, non_snake_case, clippy::all, clippy::pedantic)]);
     quote! {
         #params_items
@@ -95,5 +99,6 @@ pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
         }
 
         #trait_impl
+        #derivatives_impl
     }
 }

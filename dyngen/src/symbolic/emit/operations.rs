@@ -4,7 +4,8 @@
 //! the Newton–Euler form gives τ directly).
 
 use super::super::optimize::{Op, Program, Slot};
-use super::super::{Derivation, PolyData};
+use super::super::{Derivation, PolyData, Term};
+use super::derivatives::d_dvar;
 use super::functions::expanded_regressor_entries;
 use crate::model::JointKind;
 use std::collections::BTreeSet;
@@ -73,6 +74,21 @@ pub(super) fn table(d: &Derivation) -> Vec<Row> {
         let y = expanded_regressor_entries(d);
         rows.push(("regressor", naive_counts(&y), reg, friction_counts));
     }
+    if let Some(dp) = &pr.derivatives {
+        let (jac, hessian) = expanded_derivatives(d);
+        rows.push((
+            "inverse_dynamics_with_derivatives",
+            naive_counts(&jac),
+            &dp.inverse,
+            friction_counts,
+        ));
+        rows.push((
+            "gravity_derivative",
+            naive_counts(&hessian),
+            &dp.gravity,
+            (0, 0),
+        ));
+    }
     rows.iter()
         .map(|(name, (bm, ba), prog, (em, ea))| {
             let c = prog.counts();
@@ -82,6 +98,53 @@ pub(super) fn table(d: &Derivation) -> Vec<Row> {
                 [*bm, *ba, 0, sc],
                 [c.mul + em, c.add + ea, c.div, sc],
             )
+        })
+        .collect()
+}
+
+/// The expanded entries of (τ, ∂τ/∂q, ∂τ/∂q̇) and of ∂g/∂q, differentiated term by
+/// term (before the reduction by s² + c² = 1, so a little longer than reduced).
+fn expanded_derivatives(d: &Derivation) -> (Vec<PolyData>, Vec<PolyData>) {
+    let n = d.n();
+    let along_q = |p: &PolyData, j: usize| -> PolyData {
+        match d.kinds[j] {
+            JointKind::Prismatic => d_dvar(p, 2 * n + j),
+            JointKind::Revolute => {
+                // ∂/∂q_j = c_j ∂/∂s_j − s_j ∂/∂c_j.
+                let mut terms = times(d_dvar(p, j), n + j, false);
+                terms.extend(times(d_dvar(p, n + j), j, true));
+                PolyData { terms }
+            }
+        }
+    };
+    let mut jac = d.tau.clone();
+    for t in &d.tau {
+        jac.extend((0..n).map(|j| along_q(t, j)));
+        jac.extend((0..n).map(|j| d_dvar(t, 3 * n + j)));
+    }
+    let hessian = d
+        .gravity
+        .iter()
+        .flat_map(|g| (0..n).map(move |j| (g, j)))
+        .map(|(g, j)| along_q(g, j))
+        .collect();
+    (jac, hessian)
+}
+
+/// The terms of `p`, each times x_v (negated if `minus`).
+fn times(p: PolyData, v: usize, minus: bool) -> Vec<Term> {
+    p.terms
+        .into_iter()
+        .map(|mut t| {
+            match t.vars.iter().position(|(x, _)| *x >= v) {
+                Some(at) if t.vars[at].0 == v => t.vars[at].1 += 1,
+                Some(at) => t.vars.insert(at, (v, 1)),
+                None => t.vars.push((v, 1)),
+            }
+            if minus {
+                t.coeff = t.coeff.checked_neg().unwrap_or(t.coeff);
+            }
+            t
         })
         .collect()
 }

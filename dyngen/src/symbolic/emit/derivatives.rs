@@ -1,0 +1,201 @@
+//! The derivative functions of a model with `derivatives: true`: ∂τ/∂q and ∂τ/∂q̇
+//! (with τ, or without), ∂g/∂q, and the forward dynamics' q̈ with ∂q̈/∂(q, q̇, τ), and
+//! their `impl dyngen::Derivatives<N, K>`.
+
+use super::super::optimize::Program;
+use super::super::{Derivation, DerivativePrograms, PolyData, Term};
+use super::body::{matrix, var_ident, vector, Body};
+use super::dispatch::Ty;
+use super::program::program_body;
+use super::Names;
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+use std::collections::BTreeSet;
+
+/// One generated function: name, doc, arguments, return type, body, the functions it
+/// calls ([`super::functions::items`]'s dispatching closure).
+pub(super) type Emit<'a> =
+    dyn FnMut(&str, &str, &[(&str, Ty)], Ty, &TokenStream, &[&str]) -> TokenStream + 'a;
+
+/// The derivative functions, where the derivation has their programs.
+pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream {
+    let Some(pr) = &d.programs.derivatives else {
+        return TokenStream::new();
+    };
+    let n = d.n();
+    let k = d.k();
+    let vn = quote!(::dyngen::nalgebra::SVector<T, #n>);
+    let vk = quote!(::dyngen::nalgebra::SVector<T, #k>);
+    let mnn = quote!(::dyngen::nalgebra::SMatrix<T, #n, #n>);
+    let pair = quote!((#mnn, #mnn));
+    let triple = quote!((#vn, #mnn, #mnn));
+    let fwd = quote!(::core::result::Result<::dyngen::ForwardDerivatives<T, #n>, ::dyngen::NotPositiveDefinite>);
+    let (q, qd, qdd, a) = (("q", &vn), ("qd", &vn), ("qdd", &vn), ("a", &vk));
+    let mut out = TokenStream::new();
+    out.extend(f(
+        "inverse_dynamics_derivatives",
+        "(∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈), entry (i, j) = ∂τ_i/∂x_j (∂τ/∂q̈ is M(q)); \
+         friction's ∂/∂q̇ is F_v on the diagonal.",
+        &[q, qd, qdd, a],
+        &pair,
+        &inverse_body(d, &pr.inverse, false),
+        &[],
+    ));
+    out.extend(f(
+        "inverse_dynamics_with_derivatives",
+        "(τ, ∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈) in one program: the derivatives share the \
+         Newton–Euler recursion's work with τ.",
+        &[q, qd, qdd, a],
+        &triple,
+        &inverse_body(d, &pr.inverse, true),
+        &[],
+    ));
+    out.extend(f(
+        "gravity_derivative",
+        "∂g/∂q, the Hessian of the potential energy (symmetric): the static torque's \
+         stiffness, for gravity compensation and static calibration.",
+        &[q, a],
+        &mnn,
+        &gravity_body(d, pr),
+        &[],
+    ));
+    out.extend(f(
+        "forward_dynamics_derivatives",
+        "q̈ = M⁻¹ (τ − C q̇ − g − friction) with ∂q̈/∂q = −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇ \
+         (at that q̈) and ∂q̈/∂τ = M⁻¹, M factored once (LDLᵀ); an error when M is not \
+         positive definite for these numbers.",
+        &[q, qd, ("tau", &vn), a],
+        &fwd,
+        &forward_body(model, n),
+        &[
+            "mass_matrix",
+            "nonlinear_effects",
+            "inverse_dynamics_derivatives",
+        ],
+    ));
+    out
+}
+
+/// The outputs of the inverse program (∂τ/∂q, ∂τ/∂q̇, τ, without friction) as the
+/// pair or the triple, friction added: F_v on ∂τ/∂q̇'s diagonal, F to τ.
+fn inverse_body(d: &Derivation, prog: &Program, with_tau: bool) -> TokenStream {
+    let n = d.n();
+    program_body(d, prog, &["q", "qd", "qdd", "a"], |o, used| {
+        let dq = matrix(n, &o[..n * n]);
+        let mut dqd: Vec<TokenStream> = o[n * n..2 * n * n].to_vec();
+        for (i, f) in d.friction.iter().enumerate() {
+            if let Some(df) = friction_rate(d, f, i, used) {
+                let e = &dqd[i * n + i];
+                dqd[i * n + i] = quote!(#e + #df);
+            }
+        }
+        let dqd = matrix(n, &dqd);
+        if !with_tau {
+            return quote!((#dq, #dqd));
+        }
+        let tau: Vec<TokenStream> = (0..n)
+            .map(|i| {
+                let t = &o[2 * n * n + i];
+                match friction_value(d, i, used) {
+                    Some(f) => quote!(#t + #f),
+                    None => quote!(#t),
+                }
+            })
+            .collect();
+        let tau = vector(&tau);
+        quote!((#tau, #dq, #dqd))
+    })
+}
+
+/// F_i (friction of joint i) as an expression, `None` where none is modelled.
+fn friction_value(d: &Derivation, i: usize, used: &mut BTreeSet<usize>) -> Option<TokenStream> {
+    let f = &d.friction[i];
+    if f.terms.is_empty() {
+        return None;
+    }
+    let vi = var_ident(d);
+    // Friction entries are single terms F·q̇_i, F·sign q̇_i: no intermediates.
+    let mut fb = Body::new(&vi);
+    let e = fb.linear(f, d.a_start());
+    used.extend(fb.used.iter().copied());
+    Some(e)
+}
+
+/// ∂F_i/∂q̇_i = F_v (sign q̇'s derivative taken as 0), `None` where it vanishes.
+fn friction_rate(
+    d: &Derivation,
+    f: &PolyData,
+    i: usize,
+    used: &mut BTreeSet<usize>,
+) -> Option<TokenStream> {
+    let rate = d_dvar(f, 3 * d.n() + i);
+    if rate.terms.is_empty() {
+        return None;
+    }
+    let vi = var_ident(d);
+    let mut fb = Body::new(&vi);
+    let e = fb.linear(&rate, d.a_start());
+    used.extend(fb.used.iter().copied());
+    Some(e)
+}
+
+/// ∂p/∂x_v of a polynomial, term by term.
+pub(super) fn d_dvar(p: &PolyData, v: usize) -> PolyData {
+    let terms = p
+        .terms
+        .iter()
+        .filter_map(|t| {
+            let at = t.vars.iter().position(|(x, _)| *x == v)?;
+            let e = t.vars[at].1;
+            let mut vars = t.vars.clone();
+            if e == 1 {
+                vars.remove(at);
+            } else {
+                vars[at].1 = e - 1;
+            }
+            let coeff = t
+                .coeff
+                .checked_mul(super::super::spec::Ratio::int(e as i128))?;
+            Some(Term { coeff, vars })
+        })
+        .collect();
+    PolyData { terms }
+}
+
+/// ∂g/∂q from its program.
+fn gravity_body(d: &Derivation, pr: &DerivativePrograms) -> TokenStream {
+    let n = d.n();
+    program_body(d, &pr.gravity, &["q", "a"], |o, _| matrix(n, o))
+}
+
+/// q̈ by an LDLᵀ solve against M, the bias C q̇ + g + friction, then the derivatives at
+/// that q̈ through the same factorisation.
+fn forward_body(model: &Ident, n: usize) -> TokenStream {
+    quote! {
+        let m = ::dyngen::Ldlt::new(&#model::__mass_matrix(cpu, q, a))?;
+        let bias = #model::__nonlinear_effects(cpu, q, qd, a) + #model::friction(qd, a);
+        let qdd: ::dyngen::nalgebra::SVector<T, #n> = m.solve(&(tau - bias));
+        let (dq, dqd) = #model::__inverse_dynamics_derivatives(cpu, q, qd, &qdd, a);
+        Ok(::dyngen::ForwardDerivatives::from_inverse(&m, qdd, &dq, &dqd))
+    }
+}
+
+/// `impl dyngen::Derivatives<N, K>`, where the model has the derivative functions.
+pub(super) fn trait_impl(d: &Derivation, names: &Names) -> TokenStream {
+    if d.programs.derivatives.is_none() {
+        return TokenStream::new();
+    }
+    let (n, k) = (d.n(), d.k());
+    let model = &names.model;
+    let vn = quote!(::dyngen::nalgebra::SVector<f64, #n>);
+    let vk = quote!(::dyngen::nalgebra::SVector<f64, #k>);
+    let mnn = quote!(::dyngen::nalgebra::SMatrix<f64, #n, #n>);
+    quote! {
+        impl ::dyngen::Derivatives<#n, #k> for #model {
+            fn inverse_dynamics_derivatives(q: &#vn, qd: &#vn, qdd: &#vn, a: &#vk) -> (#mnn, #mnn) { #model::inverse_dynamics_derivatives(q, qd, qdd, a) }
+            fn inverse_dynamics_with_derivatives(q: &#vn, qd: &#vn, qdd: &#vn, a: &#vk) -> (#vn, #mnn, #mnn) { #model::inverse_dynamics_with_derivatives(q, qd, qdd, a) }
+            fn gravity_derivative(q: &#vn, a: &#vk) -> #mnn { #model::gravity_derivative(q, a) }
+            fn forward_dynamics_derivatives(q: &#vn, qd: &#vn, tau: &#vn, a: &#vk) -> ::core::result::Result<::dyngen::ForwardDerivatives<f64, #n>, ::dyngen::NotPositiveDefinite> { #model::forward_dynamics_derivatives(q, qd, tau, a) }
+        }
+    }
+}
