@@ -241,8 +241,18 @@ fn the_standalone_file_builds_without_symbolica_and_agrees() {
         std::fs::read_to_string(&committed).unwrap() == text,
         "dyngen-cli/generated/planar2r.rs is stale: regenerate it"
     );
+    // The same arm with `--derivatives`, in a module of its own.
+    let out_d = dir.join("src/planar2r_d.rs");
+    let o = dyngen(&[
+        f_str(&f_path()),
+        "--emit-rs",
+        f_str(&out_d),
+        "--derivatives",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
     let main = r#"
 mod planar2r;
+mod planar2r_d;
 use dyngen::nalgebra::{Vector2, SVector};
 use planar2r::{Planar2R, Planar2RParams};
 
@@ -276,6 +286,33 @@ fn main() {
         }
     }
     println!("worst {worst:e}");
+    // The derivative functions against central differences of dyngen::numeric.
+    use planar2r_d::Planar2R as D;
+    let mut worst_d = 0.0f64;
+    let h = 1e-6;
+    for _ in 0..50 {
+        let (q, qd, qdd) = (Vector2::new(rnd(), rnd()), Vector2::new(rnd(), rnd()), Vector2::new(rnd(), rnd()));
+        let (dq, dqd) = D::inverse_dynamics_derivatives(&q, &qd, &qdd, &a);
+        let dg = D::gravity_derivative(&q, &a);
+        let tau = |q: &Vector2<f64>, qd: &Vector2<f64>| dyngen::numeric::inverse_dynamics(&model, q.as_slice(), qd.as_slice(), qdd.as_slice()).unwrap();
+        let g = |q: &Vector2<f64>| dyngen::numeric::gravity(&model, q.as_slice()).unwrap();
+        for j in 0..2 {
+            let e = Vector2::from_fn(|k, _| if k == j { h } else { 0.0 });
+            for i in 0..2 {
+                let fq = (tau(&(q + e), &qd)[i] - tau(&(q - e), &qd)[i]) / (2.0 * h);
+                let fqd = (tau(&q, &(qd + e))[i] - tau(&q, &(qd - e))[i]) / (2.0 * h);
+                let fg = (g(&(q + e))[i] - g(&(q - e))[i]) / (2.0 * h);
+                worst_d = worst_d.max((dq[(i, j)] - fq).abs() / fq.abs().max(1.0));
+                worst_d = worst_d.max((dqd[(i, j)] - fqd).abs() / fqd.abs().max(1.0));
+                worst_d = worst_d.max((dg[(i, j)] - fg).abs() / fg.abs().max(1.0));
+            }
+        }
+        let tau_now = D::inverse_dynamics(&q, &qd, &qdd, &a);
+        let f = D::forward_dynamics_derivatives(&q, &qd, &tau_now, &a).unwrap();
+        worst_d = worst_d.max((f.qdd - qdd).amax() / qdd.amax().max(1.0));
+        worst_d = worst_d.max((D::mass_matrix(&q, &a) * f.dqdd_dtau - dyngen::nalgebra::Matrix2::identity()).amax());
+    }
+    println!("derivatives {worst_d:e}");
     println!("M11 {}", Planar2R::MASS_MATRIX_FORMULAS[0]);
     println!("g1 {}", Planar2R::GRAVITY_FORMULAS[0]);
 }
@@ -308,6 +345,15 @@ fn main() {
         .and_then(|w| w.parse().ok())
         .unwrap_or_else(|| panic!("{printed}"));
     assert!(worst < 1e-12, "standalone vs numeric: {worst:e}");
+    let worst_d: f64 = printed
+        .lines()
+        .find_map(|l| l.strip_prefix("derivatives "))
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("{printed}"));
+    assert!(
+        worst_d < 1e-6,
+        "standalone derivatives vs numeric differences: {worst_d:e}"
+    );
     assert!(printed.contains("M11 a1 + 2*a2*cos(q2)\n"), "{printed}");
     assert!(
         printed.contains("g1 a4*cos(q1) + a5*cos(q1+q2)\n"),
@@ -385,14 +431,29 @@ fn count_ops(ts: proc_macro2::TokenStream, mul: &mut usize, add: &mut usize) {
 }
 
 /// The emitted operation counts (`OPERATIONS`, `OPERATION_COUNTS`) are the operators
-/// actually written in each function's body, for the 2R and the Stanford arm.
+/// actually written in each function's body, for the 2R and the Stanford arm, with and
+/// without the derivative functions (`--derivatives`).
 #[test]
 fn operation_counts_match_the_emitted_code() {
-    for file in ["planar2r.dyn", "stanford.dyn"] {
+    let cases = ["planar2r.dyn", "stanford.dyn"]
+        .into_iter()
+        .flat_map(|f| [(f, false), (f, true)]);
+    for (file, derivatives) in cases {
         let dir = harness::fixture_dir("cli-counts");
         std::fs::create_dir_all(&dir).unwrap();
-        let out = dir.join(file.replace(".dyn", ".rs"));
-        let o = dyngen(&[example(file).to_str().unwrap(), "--emit-rs", f_str(&out)]);
+        let suffix = if derivatives {
+            "-derivatives.rs"
+        } else {
+            ".rs"
+        };
+        let out = dir.join(file.replace(".dyn", suffix));
+        let mut args = vec![example(file).to_str().unwrap().to_string()];
+        args.extend(["--emit-rs".to_string(), f_str(&out).to_string()]);
+        if derivatives {
+            args.push("--derivatives".into());
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = dyngen(&args);
         assert!(o.status.success(), "{}", stderr(&o));
         let text = std::fs::read_to_string(&out).unwrap();
         let parsed: syn::File = syn::parse_file(&text).expect("the file parses");
@@ -488,6 +549,13 @@ fn operation_counts_match_the_emitted_code() {
             names.push((name, e));
         }
         assert!(names.len() >= 5, "{names:?}");
+        let has = |f: &str| names.iter().any(|(n, _)| n == f);
+        assert_eq!(
+            has("inverse_dynamics_with_derivatives"),
+            derivatives,
+            "{names:?}"
+        );
+        assert_eq!(has("gravity_derivative"), derivatives, "{names:?}");
         // OPERATION_COUNTS repeats the multiplications and additions.
         let syn::Expr::Array(old) = old_table.expect("OPERATION_COUNTS") else {
             panic!("array")

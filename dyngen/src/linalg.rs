@@ -36,13 +36,13 @@ pub fn solve_ldlt<T: RealField + Copy, const N: usize>(
 /// The factorisation M = L D Lᵀ of a symmetric positive-definite matrix (L unit lower
 /// triangular, D diagonal), of fixed size: d_j = M_jj − Σ_{k<j} L_jk² d_k,
 /// L_ij = (M_ij − Σ_{k<j} L_ik L_jk d_k) / d_j. Factor once, solve many right-hand
-/// sides.
+/// sides; one division per pivot (the solves multiply by 1/d_j).
 #[derive(Clone, Copy, Debug)]
 pub struct Ldlt<T, const N: usize> {
     /// L below the diagonal (the rest is M's).
     l: SMatrix<T, N, N>,
-    /// The pivots d_j.
-    d: SVector<T, N>,
+    /// The reciprocal pivots 1/d_j.
+    inv_d: SVector<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
@@ -51,6 +51,7 @@ impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
     pub fn new(m: &SMatrix<T, N, N>) -> Result<Self, NotPositiveDefinite> {
         let mut l = *m;
         let mut d = SVector::<T, N>::zeros();
+        let mut inv_d = SVector::<T, N>::zeros();
         for j in 0..N {
             let mut dj = l[(j, j)];
             for k in 0..j {
@@ -63,15 +64,16 @@ impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
                 return Err(NotPositiveDefinite { index: j, pivot });
             }
             d[j] = dj;
+            inv_d[j] = T::one() / dj;
             for i in j + 1..N {
                 let mut lij = l[(i, j)];
                 for k in 0..j {
                     lij -= l[(i, k)] * l[(j, k)] * d[k];
                 }
-                l[(i, j)] = lij / dj;
+                l[(i, j)] = lij * inv_d[j];
             }
         }
-        Ok(Ldlt { l, d })
+        Ok(Ldlt { l, inv_d })
     }
 
     /// x = M⁻¹ b: forward substitution with L, the pivots, back substitution with Lᵀ.
@@ -90,7 +92,7 @@ impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
                 }
             }
             for i in 0..N {
-                x[(i, c)] /= self.d[i];
+                x[(i, c)] *= self.inv_d[i];
             }
             for i in (0..N).rev() {
                 for k in i + 1..N {
@@ -102,9 +104,32 @@ impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
         x
     }
 
-    /// M⁻¹.
+    /// M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹, symmetric: X = L⁻¹ (unit lower triangular, column by column
+    /// from its zeros on), then (M⁻¹)_ij = Σ_{k ≥ max(i, j)} X_ki X_kj / d_k on the
+    /// upper triangle, mirrored. About N³/3 multiply–adds, against N³ for N solves.
     pub fn inverse(&self) -> SMatrix<T, N, N> {
-        self.solve_matrix(&SMatrix::<T, N, N>::identity())
+        let mut x = SMatrix::<T, N, N>::identity();
+        for c in 0..N {
+            for i in c + 1..N {
+                let mut s = -self.l[(i, c)];
+                for k in c + 1..i {
+                    s -= self.l[(i, k)] * x[(k, c)];
+                }
+                x[(i, c)] = s;
+            }
+        }
+        let mut inv = SMatrix::<T, N, N>::zeros();
+        for i in 0..N {
+            for j in i..N {
+                let mut s = T::zero();
+                for k in j..N {
+                    s += x[(k, i)] * self.inv_d[k] * x[(k, j)];
+                }
+                inv[(i, j)] = s;
+                inv[(j, i)] = s;
+            }
+        }
+        inv
     }
 }
 

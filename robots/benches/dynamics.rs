@@ -35,8 +35,9 @@
 //!
 //! Adding a robot is one line in `main`.
 
-use dyngen::nalgebra::SVector;
-use dyngen::{Dynamics, JointKind};
+use dual::Dual;
+use dyngen::nalgebra::{SMatrix, SVector};
+use dyngen::{Derivatives, Dynamics, JointKind};
 use robots::planar2r::{Planar2R, Planar2RParams};
 use robots::{
     anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5,
@@ -45,6 +46,13 @@ use robots::{
 };
 use std::hint::black_box;
 use std::time::{Duration, Instant};
+
+// The tests' dual numbers (`dyngen_tests::dual`), for the derivative functions'
+// baseline: the generated generic τ evaluated on them, one direction per call.
+// Included by path: `dyngen-tests` depends on this crate, so it cannot be a dependency.
+#[path = "../../tests/src/dual.rs"]
+#[allow(dead_code)]
+mod dual;
 
 /// Number of pre-generated states each function cycles through (a power of two).
 const RING: usize = 64;
@@ -97,7 +105,126 @@ fn main() {
     bench.robot::<PandaUrdf, 7, { PandaUrdf::K }>(&PandaUrdfParams::default(), (0.0, 0.0));
     bench.robot::<Z1, 6, { Z1::K }>(&Z1Params::default(), (0.0, 0.0));
 
+    // The derivative functions (every robot here has `derivatives: true`), against
+    // the generated generic functions on dual numbers, one direction per call.
+    derivatives!(bench, Planar2R, 2, &planar2r_params(), (0.0, 0.0));
+    derivatives!(
+        bench,
+        Anthropomorphic3R,
+        3,
+        &anthropomorphic::sample_params(),
+        (0.0, 0.0)
+    );
+    derivatives!(
+        bench,
+        Cylindrical,
+        3,
+        &cylindrical::sample_params(),
+        (0.2, 1.0)
+    );
+    derivatives!(bench, Scara, 4, &scara::sample_params(), (0.0, 0.3));
+    derivatives!(bench, Puma560, 6, &puma560::rtb_params(), (0.0, 0.0));
+    derivatives!(bench, Ur5, 6, &ur5::rtb_params(), (0.0, 0.0));
+    derivatives!(bench, Stanford, 6, &stanford::rtb_params(), (0.3, 1.3));
+    derivatives!(
+        bench,
+        CurvedWrist,
+        6,
+        &curved_wrist::sample_params(),
+        (0.0, 0.0)
+    );
+    derivatives!(bench, Panda, 7, &panda::rtb_params(), (0.0, 0.0));
+    derivatives!(bench, Ur5Urdf, 6, &Ur5UrdfParams::default(), (0.0, 0.0));
+    derivatives!(bench, PandaUrdf, 7, &PandaUrdfParams::default(), (0.0, 0.0));
+    derivatives!(bench, Z1, 6, &Z1Params::default(), (0.0, 0.0));
+
     bench.finish();
+}
+
+/// Times robot `$r`'s derivative functions ([`Bench::derivatives`]) with its generic
+/// functions on dual numbers as the baseline (a macro: those are inherent, not in the
+/// trait).
+macro_rules! derivatives {
+    ($bench:ident, $r:ident, $n:literal, $params:expr, $stroke:expr) => {{
+        type D = Dual<1>;
+        let a = <$r as Dynamics<$n, { $r::K }>>::coefficients($params);
+        let ad = a.map(D::constant);
+        let seeded = |v: &SVector<f64, $n>, j: usize| -> SVector<D, $n> {
+            SVector::from_fn(|k, _| {
+                if k == j {
+                    D::variable(v[k], 0)
+                } else {
+                    D::constant(v[k])
+                }
+            })
+        };
+        let plain = |v: &SVector<f64, $n>| v.map(D::constant);
+        let column = |m: &mut SMatrix<f64, $n, $n>, j: usize, y: SVector<D, $n>| {
+            for i in 0..$n {
+                m[(i, j)] = y[i].eps[0];
+            }
+        };
+        let by_duals = Duals::<$n> {
+            inverse: &|q, qd, qdd| {
+                let (mut dq, mut dqd) = (SMatrix::zeros(), SMatrix::zeros());
+                let (qs, qds, qdds) = (plain(q), plain(qd), plain(qdd));
+                for j in 0..$n {
+                    column(
+                        &mut dq,
+                        j,
+                        $r::inverse_dynamics(&seeded(q, j), &qds, &qdds, &ad),
+                    );
+                    column(
+                        &mut dqd,
+                        j,
+                        $r::inverse_dynamics(&qs, &seeded(qd, j), &qdds, &ad),
+                    );
+                }
+                (dq, dqd)
+            },
+            gravity: &|q| {
+                let mut dg = SMatrix::zeros();
+                for j in 0..$n {
+                    column(&mut dg, j, $r::gravity(&seeded(q, j), &ad));
+                }
+                dg
+            },
+            forward: &|q, qd, tau| {
+                let (mut dq, mut dqd, mut dtau) =
+                    (SMatrix::zeros(), SMatrix::zeros(), SMatrix::zeros());
+                let (qs, qds, taus) = (plain(q), plain(qd), plain(tau));
+                let f = |q: &SVector<D, $n>, qd: &SVector<D, $n>, t: &SVector<D, $n>| {
+                    $r::forward_dynamics(q, qd, t, &ad).expect("M > 0")
+                };
+                for j in 0..$n {
+                    column(&mut dq, j, f(&seeded(q, j), &qds, &taus));
+                    column(&mut dqd, j, f(&qs, &seeded(qd, j), &taus));
+                    column(&mut dtau, j, f(&qs, &qds, &seeded(tau, j)));
+                }
+                (dq, dqd, dtau)
+            },
+        };
+        $bench.derivatives::<$r, $n, { $r::K }>($params, $stroke, &by_duals);
+    }};
+}
+use derivatives;
+
+/// A robot's derivatives from its generated functions on dual numbers, one direction
+/// per call: (∂τ/∂q, ∂τ/∂q̇) in 2N τ calls, ∂g/∂q in N g calls, and
+/// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ) in 3N forward-dynamics calls.
+#[allow(clippy::type_complexity)]
+struct Duals<'a, const N: usize> {
+    inverse: &'a dyn Fn(
+        &SVector<f64, N>,
+        &SVector<f64, N>,
+        &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>),
+    gravity: &'a dyn Fn(&SVector<f64, N>) -> SMatrix<f64, N, N>,
+    forward: &'a dyn Fn(
+        &SVector<f64, N>,
+        &SVector<f64, N>,
+        &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>),
 }
 
 // ---------------------------------------------------------------------------------
@@ -489,6 +616,116 @@ impl Bench {
         });
     }
 
+    /// Benchmarks robot `R`'s derivative functions against `duals` (which is compared
+    /// with them on every state of the ring first), and beside them τ and forward
+    /// dynamics alone.
+    fn derivatives<R: Derivatives<N, K>, const N: usize, const K: usize>(
+        &mut self,
+        params: &R::Params,
+        stroke: (f64, f64),
+        duals: &Duals<N>,
+    ) {
+        if let Some(f) = &self.cfg.filter {
+            if !R::NAME.to_lowercase().contains(&f.to_lowercase()) {
+                return;
+            }
+        }
+        eprintln!("benchmarking {}'s derivatives ...", R::NAME);
+        let model = R::model(params);
+        let kinds: Vec<JointKind> = model.links.iter().map(|l| l.kind).collect();
+        let ring = ring::<N>(&kinds, stroke);
+        let a = R::coefficients(params);
+        let cfg = &self.cfg;
+        let robot = R::NAME;
+        // τ at the ring's q̈, for forward dynamics (q̈ back).
+        let taus: Vec<SVector<f64, N>> = ring
+            .iter()
+            .map(|s| R::inverse_dynamics(&s.q, &s.qd, &s.qdd, &a))
+            .collect();
+        let fwd_ring: [State<N>; RING] = std::array::from_fn(|k| State {
+            qdd: taus[k],
+            ..ring[k]
+        });
+        let worst = |f: &dyn Fn(&State<N>) -> (Vec<f64>, Vec<f64>), ring: &[State<N>; RING]| {
+            ring.iter().fold(0.0f64, |m, s| {
+                let (gen, reference) = f(s);
+                m.max(rel_err(&gen, &reference))
+            })
+        };
+        let flat = |ms: &[&SMatrix<f64, N, N>]| -> Vec<f64> {
+            ms.iter().flat_map(|m| m.iter().copied()).collect()
+        };
+
+        let t = time(cfg, &ring, |s| {
+            R::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd, black_box(&a))
+        });
+        let td = time(cfg, &ring, |s| (duals.inverse)(&s.q, &s.qd, &s.qdd));
+        let e = worst(
+            &|s| {
+                let (dq, dqd) = R::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd, &a);
+                let (rq, rqd) = (duals.inverse)(&s.q, &s.qd, &s.qdd);
+                (flat(&[&dq, &dqd]), flat(&[&rq, &rqd]))
+            },
+            &ring,
+        );
+        self.rows.push(Row {
+            robot,
+            function: "inverse_dynamics_derivatives",
+            generated: t,
+            numeric: Some(("τ on dual numbers, 2N calls", td, e)),
+        });
+        let t = time(cfg, &ring, |s| {
+            R::inverse_dynamics_with_derivatives(&s.q, &s.qd, &s.qdd, black_box(&a))
+        });
+        self.rows.push(Row {
+            robot,
+            function: "inverse_dynamics_with_derivatives",
+            generated: t,
+            numeric: None,
+        });
+
+        let t = time(cfg, &ring, |s| R::gravity_derivative(&s.q, black_box(&a)));
+        let td = time(cfg, &ring, |s| (duals.gravity)(&s.q));
+        let e = worst(
+            &|s| {
+                (
+                    flat(&[&R::gravity_derivative(&s.q, &a)]),
+                    flat(&[&(duals.gravity)(&s.q)]),
+                )
+            },
+            &ring,
+        );
+        self.rows.push(Row {
+            robot,
+            function: "gravity_derivative",
+            generated: t,
+            numeric: Some(("g on dual numbers, N calls", td, e)),
+        });
+
+        // The ring's q̈ slot holds τ here.
+        let t = time(cfg, &fwd_ring, |s| {
+            R::forward_dynamics_derivatives(&s.q, &s.qd, &s.qdd, black_box(&a))
+        });
+        let td = time(cfg, &fwd_ring, |s| (duals.forward)(&s.q, &s.qd, &s.qdd));
+        let e = worst(
+            &|s| {
+                let f = R::forward_dynamics_derivatives(&s.q, &s.qd, &s.qdd, &a).expect("M > 0");
+                let (rq, rqd, rtau) = (duals.forward)(&s.q, &s.qd, &s.qdd);
+                (
+                    flat(&[&f.dqdd_dq, &f.dqdd_dqd, &f.dqdd_dtau]),
+                    flat(&[&rq, &rqd, &rtau]),
+                )
+            },
+            &fwd_ring,
+        );
+        self.rows.push(Row {
+            robot,
+            function: "forward_dynamics_derivatives",
+            generated: t,
+            numeric: Some(("forward dynamics on dual numbers, 3N calls", td, e)),
+        });
+    }
+
     fn finish(self) {
         println!("| robot | function | generated ns/call (median) | min | numeric reference | numeric ns/call (median) | min | numeric / generated | max rel. diff |");
         println!("| --- | --- | ---: | ---: | --- | ---: | ---: | ---: | ---: |");
@@ -534,9 +771,14 @@ impl Bench {
                     "{},{},dyngen_generated,{:.3},{:.3}\n",
                     r.robot, r.function, r.generated.median_ns, r.generated.min_ns
                 );
-                if let Some((_, tn, _)) = r.numeric {
+                if let Some((name, tn, _)) = r.numeric {
+                    let kind = if name.contains("dual") {
+                        "dyngen_dual"
+                    } else {
+                        "dyngen_numeric"
+                    };
                     out += &format!(
-                        "{},{},dyngen_numeric,{:.3},{:.3}\n",
+                        "{},{},{kind},{:.3},{:.3}\n",
                         r.robot, r.function, tn.median_ns, tn.min_ns
                     );
                 }

@@ -8,11 +8,12 @@
 #![no_std]
 
 use dyngen::nalgebra::{SMatrix, SVector};
-use dyngen::Dynamics;
+use dyngen::{Derivatives, Dynamics};
 
 dyngen_macros::dynamics! {
     /// The planar 2R arm (vertical plane, gravity g₀ along −y₀), fully symbolic.
     pub robot Planar2R {
+        derivatives: true,
         gravity: [0, -g0, 0],
         joints: [
             revolute { theta: q1, d: 0, a: l1, alpha: 0 },
@@ -30,6 +31,7 @@ dyngen_macros::dynamics! {
     /// multiple of 90° (sin/cos of a constant in `coefficients()`), powers (`^`),
     /// viscous and Coulomb friction (sign of q̇), rotor inertia, a turned base.
     pub robot Features3 {
+        derivatives: true,
         base: [rotx(30deg), trans(0, 0, 1/2)],
         gravity: [0, 0, -g0],
         joints: [
@@ -45,9 +47,9 @@ dyngen_macros::dynamics! {
     }
 }
 
-/// Calls every generated function of a `Dynamics` implementation (f64) and folds the
-/// results into one number, so nothing is optimised away.
-fn through_trait<R: Dynamics<N, K>, const N: usize, const K: usize>(p: &R::Params) -> f64 {
+/// Calls every generated function of a `Dynamics` and `Derivatives` implementation
+/// (f64) and folds the results into one number, so nothing is optimised away.
+fn through_trait<R: Derivatives<N, K>, const N: usize, const K: usize>(p: &R::Params) -> f64 {
     let a = R::coefficients(p);
     let q = SVector::<f64, N>::from_fn(|i, _| 0.3 + 0.1 * i as f64);
     let qd = SVector::<f64, N>::from_fn(|i, _| 0.5 - 0.2 * i as f64);
@@ -64,7 +66,24 @@ fn through_trait<R: Dynamics<N, K>, const N: usize, const K: usize>(p: &R::Param
     let back = R::forward_dynamics(&q, &qd, &tau, &a)
         .map(|x| x.sum())
         .unwrap_or(-1.0);
-    m.sum() + c.sum() + cv.sum() + g.sum() + tau.sum() + f.sum() + (y * a).sum() + t + u + back
+    let (dq, dqd) = R::inverse_dynamics_derivatives(&q, &qd, &qdd, &a);
+    let (tau2, dq2, dqd2) = R::inverse_dynamics_with_derivatives(&q, &qd, &qdd, &a);
+    let dg = R::gravity_derivative(&q, &a);
+    let fd = R::forward_dynamics_derivatives(&q, &qd, &tau, &a)
+        .map(|f| f.qdd.sum() + f.dqdd_dq.sum() + f.dqdd_dqd.sum() + f.dqdd_dtau.sum())
+        .unwrap_or(-1.0);
+    let derivatives = dq.sum() + dqd.sum() + tau2.sum() + dq2.sum() + dqd2.sum() + dg.sum() + fd;
+    m.sum()
+        + c.sum()
+        + cv.sum()
+        + g.sum()
+        + tau.sum()
+        + f.sum()
+        + (y * a).sum()
+        + t
+        + u
+        + back
+        + derivatives
 }
 
 /// Every generated function of both arms: the inherent (generic) ones in f32, the
@@ -85,7 +104,13 @@ pub fn exercise() -> f64 {
         + (Planar2R::regressor(&q, &qd, &qdd) * a).sum()
         + Planar2R::kinetic_energy(&q, &qd, &a)
         + Planar2R::potential_energy(&q, &a)
-        + Planar2R::forward_dynamics(&q, &qd, &tau, &a).map_or(-1.0, |x| x.sum());
+        + Planar2R::forward_dynamics(&q, &qd, &tau, &a).map_or(-1.0, |x| x.sum())
+        + Planar2R::inverse_dynamics_derivatives(&q, &qd, &qdd, &a)
+            .0
+            .sum()
+        + Planar2R::gravity_derivative(&q, &a).sum()
+        + Planar2R::forward_dynamics_derivatives(&q, &qd, &tau, &a)
+            .map_or(-1.0, |f| f.dqdd_dq.sum());
     let p3 = Features3Params::from_values([0.5; Features3::PARAMETER_NAMES.len()]);
     generic as f64
         + through_trait::<Planar2R, 2, { Planar2R::K }>(&p2)
