@@ -172,7 +172,9 @@ impl Planar2R {
     ];
     /// Operation counts per generated function (`mass_matrix`, `coriolis_matrix`,
     /// `coriolis_vector`, `gravity`, `inverse_dynamics`, `nonlinear_effects` and,
-    /// in the Newton–Euler form, `regressor`), `(name, expanded, emitted)`, each
+    /// in the Newton–Euler form, `regressor`; with `derivatives: true`,
+    /// `inverse_dynamics_with_derivatives` and `gravity_derivative`),
+    /// `(name, expanded, emitted)`, each
     /// `[multiplications, additions, divisions, sin_cos calls]`: `expanded` evaluates
     /// the expanded entries term by term, `emitted` is the generated code after
     /// common subexpressions (negations count as additions; friction terms are

@@ -32,22 +32,30 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
     let fwd = quote!(::core::result::Result<::dyngen::ForwardDerivatives<T, #n>, ::dyngen::NotPositiveDefinite>);
     let (q, qd, qdd, a) = (("q", &vn), ("qd", &vn), ("qdd", &vn), ("a", &vk));
     let mut out = TokenStream::new();
-    out.extend(f(
-        "inverse_dynamics_derivatives",
-        "(∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈), entry (i, j) = ∂τ_i/∂x_j (∂τ/∂q̈ is M(q)); \
-         friction's ∂/∂q̇ is F_v on the diagonal.",
-        &[q, qd, qdd, a],
-        &pair,
-        &inverse_body(d, &pr.inverse, false),
-        &[],
-    ));
+    // One body holds the derivative program: the other functions call the public
+    // (dispatched) function, which LLVM does not inline, so the program is compiled
+    // twice (baseline and AVX2 copy) instead of six times. For the Panda the six
+    // copies took 400 s of release build; the τ this one computes besides costs a few
+    // per cent of its time.
     out.extend(f(
         "inverse_dynamics_with_derivatives",
         "(τ, ∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈) in one program: the derivatives share the \
          Newton–Euler recursion's work with τ.",
         &[q, qd, qdd, a],
         &triple,
-        &inverse_body(d, &pr.inverse, true),
+        &inverse_body(d, &pr.inverse),
+        &[],
+    ));
+    out.extend(f(
+        "inverse_dynamics_derivatives",
+        "(∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈), entry (i, j) = ∂τ_i/∂x_j (∂τ/∂q̈ is M(q)); \
+         friction's ∂/∂q̇ is F_v on the diagonal.",
+        &[q, qd, qdd, a],
+        &pair,
+        &quote! {
+            let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, qdd, a);
+            (dq, dqd)
+        },
         &[],
     ));
     out.extend(f(
@@ -77,8 +85,8 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
 }
 
 /// The outputs of the inverse program (∂τ/∂q, ∂τ/∂q̇, τ, without friction) as the
-/// pair or the triple, friction added: F_v on ∂τ/∂q̇'s diagonal, F to τ.
-fn inverse_body(d: &Derivation, prog: &Program, with_tau: bool) -> TokenStream {
+/// triple (τ, ∂τ/∂q, ∂τ/∂q̇), friction added: F_v on ∂τ/∂q̇'s diagonal, F to τ.
+fn inverse_body(d: &Derivation, prog: &Program) -> TokenStream {
     let n = d.n();
     program_body(d, prog, &["q", "qd", "qdd", "a"], |o, used| {
         let dq = matrix(n, &o[..n * n]);
@@ -90,9 +98,6 @@ fn inverse_body(d: &Derivation, prog: &Program, with_tau: bool) -> TokenStream {
             }
         }
         let dqd = matrix(n, &dqd);
-        if !with_tau {
-            return quote!((#dq, #dqd));
-        }
         let tau: Vec<TokenStream> = (0..n)
             .map(|i| {
                 let t = &o[2 * n * n + i];
@@ -175,7 +180,7 @@ fn forward_body(model: &Ident, n: usize) -> TokenStream {
         let m = ::dyngen::Ldlt::new(&#model::__mass_matrix(cpu, q, a))?;
         let bias = #model::__nonlinear_effects(cpu, q, qd, a) + #model::friction(qd, a);
         let qdd: ::dyngen::nalgebra::SVector<T, #n> = m.solve(&(tau - bias));
-        let (dq, dqd) = #model::__inverse_dynamics_derivatives(cpu, q, qd, &qdd, a);
+        let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, &qdd, a);
         Ok(::dyngen::ForwardDerivatives::from_inverse(&m, qdd, &dq, &dqd))
     }
 }
