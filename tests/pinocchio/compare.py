@@ -9,6 +9,12 @@ robot,function,implementation,median_ns,min_ns (Pinocchio's adds `what`).
 Ratios are dyngen's generated code over Pinocchio: below 1 means dyngen is faster.
 Two tables: medians over batches, and minima over batches (the best batch of each,
 which a busy, shared machine disturbs least).
+
+The derivative rows (inverse_dynamics_derivatives, inverse_dynamics_with_derivatives,
+forward_dynamics_derivatives, gravity_derivative) show n/a where either CSV lacks them
+(a dyngen benchmark without derivative rows, a Pinocchio build without code
+generation); after the tables, dyngen's generated derivatives against its own
+dual-number baseline (implementation `dyngen_dual`) where the benchmark has it.
 """
 
 import csv
@@ -20,7 +26,17 @@ FUNCTIONS = [
     ("mass_matrix", "mass_matrix", "M(q)", "crba"),
     ("gravity", "gravity", "g(q)", "computeGeneralizedGravity"),
     ("nonlinear_effects", "coriolis_vector + gravity", "C q̇ + g", "nonLinearEffects"),
+    ("inverse_dynamics_derivatives", "inverse_dynamics_derivatives", "∂τ/∂q, ∂τ/∂q̇",
+     "computeRNEADerivatives"),
+    ("inverse_dynamics_with_derivatives", "inverse_dynamics_derivatives", "τ, ∂τ/∂q, ∂τ/∂q̇",
+     "computeRNEADerivatives"),
+    ("forward_dynamics_derivatives", "forward_dynamics_derivatives", "q̈, ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹",
+     "computeABADerivatives"),
+    ("gravity_derivative", "gravity_derivative", "∂g/∂q", "computeGeneralizedGravityDerivatives"),
 ]
+
+# dyngen's derivative functions, for the lines against the dual-number baseline.
+DERIVATIVES = [f for f, *_ in FUNCTIONS if "deriv" in f]
 
 
 def load(path):
@@ -62,15 +78,43 @@ def table(dyn, pin, key, notes):
         print(f"| `{function}` ({label}) | {name} | {ns(g, key)} | {ns(n, key)} | {ns(pn, key)}"
               f" | {ns(pc, key)} | {ns(pr, key)} | {ratio(g, pn, key)} | {ratio(g, pc, key)}"
               f" | {ratio(g, pr, key)} |")
-        if pc is None and key == "median_ns":
-            notes.append(f"no Pinocchio codegen timing for {function}")
+        if key == "median_ns":
+            for side, row in (("dyngen generated", g), ("Pinocchio numeric", pn),
+                              ("Pinocchio codegen", pc)):
+                if row is None:
+                    notes.setdefault(f"no {side} timing for", []).append(f"`{function}`")
+
+
+def duals(dyn):
+    """dyngen's generated derivatives against its dual-number baseline, where timed."""
+    lines = []
+    for function in DERIVATIVES:
+        g = best(dyn, function, "dyngen_generated")
+        d = best(dyn, function, "dyngen_dual")
+        if d is None:
+            continue
+        lines.append(f"| `{function}` | {ns(g, 'median_ns')} | {ns(d, 'median_ns')}"
+                     f" | {ratio(g, d, 'median_ns')} | {ns(g, 'min_ns')} | {ns(d, 'min_ns')}"
+                     f" | {ratio(g, d, 'min_ns')} |")
+    if not lines:
+        return False
+    print("dyngen's generated derivatives against dyngen's dual-number baseline"
+          " (`dyngen_dual`), ns/call:")
+    print()
+    print("| function | generated (median) | dual (median) | generated / dual"
+          " | generated (min) | dual (min) | generated / dual (min) |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    for line in lines:
+        print(line)
+    print()
+    return True
 
 
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     dyn, pin = load(sys.argv[1]), load(sys.argv[2])
-    notes = []
+    notes = {}
     print("Median ns/call over batches:")
     print()
     table(dyn, pin, "median_ns", notes)
@@ -79,11 +123,19 @@ def main():
     print()
     table(dyn, pin, "min_ns", notes)
     print()
+    if not duals(dyn):
+        notes["no dyngen_dual rows in the dyngen CSV (no dual-number baseline timed)"] = []
     print("Ratios below 1 mean dyngen's generated code is faster.")
     print("`nonlinear_effects` on dyngen's side is C q̇ + g in one generated program.")
     print("Pinocchio's crba fills the upper triangle only; dyngen's mass_matrix fills all 36 entries.")
-    for note in notes:
-        print(f"Note: {note}.")
+    print("Derivatives: computeRNEADerivatives also gives τ and ∂τ/∂q̈ = M (upper triangle), so it"
+          " stands against both `inverse_dynamics_derivatives` and"
+          " `inverse_dynamics_with_derivatives`; CodeGenRNEADerivatives gives ∂τ/∂q, ∂τ/∂q̇, M"
+          " (no τ). computeABADerivatives gives q̈, ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ like dyngen's"
+          " `forward_dynamics_derivatives`; CodeGenABADerivatives the three matrices (no q̈)."
+          " The gravity derivative's generator is ours (CodeGenBase subclass).")
+    for note, functions in notes.items():
+        print(f"Note: {note} {', '.join(functions)}.".replace(" .", "."))
 
 
 if __name__ == "__main__":

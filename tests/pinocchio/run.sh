@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# dyngen side by side with Pinocchio (numeric and CppADCodeGen code generation) on the
+# dyngen side by side with Pinocchio (numeric and CppADCodeGen code generation, dynamics
+# and their derivatives) on the
 # Stanford arm with the Robotics Toolbox parameters. Not part of CI; nothing in the
 # product depends on it. See README.md beside this file.
 #
@@ -84,7 +85,7 @@ else
 fi
 
 # 3. dyngen's states and generated values.
-say "dyngen: states and generated tau, M, g, C qd"
+say "dyngen: states and generated tau, M, g, C qd and their derivatives"
 cd "$ROOT"
 cargo run --release -q -p robots --example pinocchio_states -- "$WORK/states.csv"
 

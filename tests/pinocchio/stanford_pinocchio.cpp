@@ -3,17 +3,21 @@
 // Builds the arm as a Pinocchio model from its standard DH table with the numbers of
 // Corke's Robotics Toolbox for Python 1.5.0 (`models.DH.Stanford()`, the same as
 // `robots::stanford::rtb_params()`), reads the states and dyngen's generated tau, M,
-// g and C(q, qd) qd written by `cargo run -p robots --example pinocchio_states`,
+// g, C(q, qd) qd and derivatives (dtau/dq, dtau/dqd; dqdd/dq, dqdd/dqd, Minv at
+// (q, qd, tau); dg/dq) written by `cargo run -p robots --example pinocchio_states`,
 // checks that Pinocchio agrees to 1e-9 (relative to the largest entry) on every state,
 // and only then times
 //   (a) numeric Pinocchio: rnea, crba (LOCAL and WORLD), computeGeneralizedGravity,
-//       nonLinearEffects;
-//   (b) Pinocchio's code generation (CppADCodeGen): CodeGenRNEA and CodeGenCRBA from
+//       nonLinearEffects, computeRNEADerivatives, computeABADerivatives,
+//       computeGeneralizedGravityDerivatives;
+//   (b) Pinocchio's code generation (CppADCodeGen): CodeGenRNEA, CodeGenCRBA,
+//       CodeGenRNEADerivatives and CodeGenABADerivatives from
 //       pinocchio/codegen/cppadcg-algo.hpp, and (the wheel ships no code generator
-//       for them) gravity and nonLinearEffects through small CodeGenBase subclasses
-//       written here the same way. Each generated function is timed through
-//       Pinocchio's evalFunction (what a Pinocchio user calls) and as the raw
-//       generated C function (dlsym'd `<name>_forward_zero`, inputs pre-packed).
+//       for them) gravity, nonLinearEffects and the gravity derivative through small
+//       CodeGenBase subclasses written here the same way. Each generated function is
+//       timed through Pinocchio's evalFunction (what a Pinocchio user calls) and as
+//       the raw generated C function (dlsym'd `<name>_forward_zero`, inputs
+//       pre-packed).
 // Codegen outputs are checked against the same values before they are timed.
 //
 // Usage: stanford_pinocchio STATES.csv [--quick] [--csv OUT.csv] [--no-codegen]
@@ -30,7 +34,9 @@
 #include "pinocchio/codegen/cppadcg-algo.hpp"
 #endif
 
+#include "pinocchio/algorithm/aba-derivatives.hpp"
 #include "pinocchio/algorithm/crba.hpp"
+#include "pinocchio/algorithm/rnea-derivatives.hpp"
 #include "pinocchio/algorithm/rnea.hpp"
 #include "pinocchio/multibody.hpp"
 #include "pinocchio/multibody/joint.hpp"
@@ -44,6 +50,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -147,10 +154,14 @@ pinocchio::Model stanford_model()
 
 struct State
 {
-  VectorXd q, v, a;       // the state
-  VectorXd tau, g, c;     // dyngen: inverse_dynamics, gravity, coriolis_vector
-  MatrixXd m;             // dyngen: mass_matrix
-  VectorXd x_rnea, x_nle; // packed inputs (q, v, a) and (q, v) for raw codegen calls
+  VectorXd q, v, a;   // the state
+  VectorXd tau, g, c; // dyngen: inverse_dynamics, gravity, coriolis_vector
+  MatrixXd m;         // dyngen: mass_matrix
+  // dyngen's derivatives: inverse_dynamics_derivatives at (q, v, a); the fields of
+  // forward_dynamics_derivatives at (q, v, tau) (so its qdd is a); gravity_derivative.
+  MatrixXd dtau_dq, dtau_dv, dqdd_dq, dqdd_dv, minv, dg_dq;
+  // packed inputs (q, v, a), (q, v) and (q, v, tau) for raw codegen calls
+  VectorXd x_rnea, x_nle, x_aba;
 };
 
 std::vector<State> read_states(const std::string & path)
@@ -161,36 +172,81 @@ std::vector<State> read_states(const std::string & path)
     std::cerr << "cannot open " << path << "\n";
     std::exit(2);
   }
+  auto split = [](const std::string & line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ','))
+      cells.push_back(cell);
+    return cells;
+  };
+  // Columns are found by their header names (see pinocchio_states.rs).
   std::string line;
-  std::getline(in, line); // header
+  std::getline(in, line);
+  std::map<std::string, std::size_t> column;
+  {
+    const std::vector<std::string> names = split(line);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      column[names[k]] = k;
+  }
+  auto at = [&](const std::string & name) {
+    const auto it = column.find(name);
+    if (it == column.end())
+    {
+      std::cerr << path << ": no column " << name
+                << " (written by an older pinocchio_states? rerun run.sh)\n";
+      std::exit(2);
+    }
+    return it->second;
+  };
   std::vector<State> states;
   while (std::getline(in, line))
   {
     if (line.empty())
       continue;
     std::vector<double> v;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ','))
+    for (const std::string & cell : split(line))
       v.push_back(std::strtod(cell.c_str(), nullptr));
-    if (v.size() != 72)
+    if (v.size() != column.size())
     {
-      std::cerr << path << ": a line has " << v.size() << " columns, expected 72\n";
+      std::cerr << path << ": a line has " << v.size() << " columns, the header " << column.size()
+                << "\n";
       std::exit(2);
     }
+    // NAME1..NAME6, and NAME11, NAME12, ..., NAME66 (row-major).
+    auto vec = [&](const std::string & name) {
+      VectorXd x(6);
+      for (int i = 0; i < 6; ++i)
+        x[i] = v[at(name + std::to_string(i + 1))];
+      return x;
+    };
+    auto mat = [&](const std::string & name) {
+      MatrixXd x(6, 6);
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          x(i, j) = v[at(name + std::to_string(i + 1) + std::to_string(j + 1))];
+      return x;
+    };
     State s;
-    auto seg = [&](int k) { return VectorXd(Eigen::Map<VectorXd>(v.data() + 6 * k, 6)); };
-    s.q = seg(0);
-    s.v = seg(1);
-    s.a = seg(2);
-    s.tau = seg(3);
-    s.g = seg(4);
-    s.c = seg(5);
-    s.m = Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v.data() + 36);
+    s.q = vec("q");
+    s.v = vec("qd");
+    s.a = vec("qdd");
+    s.tau = vec("tau");
+    s.g = vec("g");
+    s.c = vec("c");
+    s.m = mat("M");
+    s.dtau_dq = mat("dtau_dq");
+    s.dtau_dv = mat("dtau_dqd");
+    s.dqdd_dq = mat("dqdd_dq");
+    s.dqdd_dv = mat("dqdd_dqd");
+    s.minv = mat("Minv");
+    s.dg_dq = mat("dg_dq");
     s.x_rnea.resize(18);
     s.x_rnea << s.q, s.v, s.a;
     s.x_nle.resize(12);
     s.x_nle << s.q, s.v;
+    s.x_aba.resize(18);
+    s.x_aba << s.q, s.v, s.tau;
     states.push_back(s);
   }
   return states;
@@ -207,6 +263,13 @@ MatrixXd symmetric(const MatrixXd & upper)
   MatrixXd m = upper;
   m.triangularView<Eigen::StrictlyLower>() = m.transpose().triangularView<Eigen::StrictlyLower>();
   return m;
+}
+
+// The k-th 6 x 6 block of a generated output vector (row-major, as the generators pack
+// their matrices).
+MatrixXd block_rm(const VectorXd & y, int k)
+{
+  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(y.data() + 36 * k);
 }
 
 constexpr double kTolerance = 1e-9;
@@ -322,6 +385,28 @@ struct CodeGenNLE : CGBase
   }
 };
 
+// computeGeneralizedGravityDerivatives(q): dg/dq, 36 entries row-major; likewise no
+// generator in the wheel.
+struct CodeGenGravityDerivatives : CGBase
+{
+  typedef Eigen::Matrix<ADScalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> RowADMatrixXs;
+
+  explicit CodeGenGravityDerivatives(const pinocchio::Model & model)
+  : CGBase(model, model.nq, model.nv * model.nv, "partial_gravity", "cg_partial_gravity_eval")
+  {
+  }
+  void buildMap() override
+  {
+    CppAD::Independent(ad_X);
+    ADConfigVectorType q = ad_X.segment(0, ad_model.nq);
+    ADMatrixXs g_q = ADMatrixXs::Zero(ad_model.nv, ad_model.nv);
+    pinocchio::computeGeneralizedGravityDerivatives(ad_model, ad_data, q, g_q);
+    Eigen::Map<RowADMatrixXs>(ad_Y.data(), ad_model.nv, ad_model.nv) = g_q;
+    ad_fun.Dependent(ad_X, ad_Y);
+    ad_fun.optimize("no_compare_op");
+  }
+};
+
 // Gives access to what the generators keep protected: the output vector, and
 // compilation with our own flags (compileLib only replaces the first flag).
 template<class CG>
@@ -358,6 +443,33 @@ struct Generated : CG
   const VectorXd & y() const
   {
     return this->CGBase::y;
+  }
+
+  // CodeGenRNEADerivatives' and CodeGenABADerivatives' matrices as evalFunction leaves
+  // them (instantiated only for those).
+  const MatrixXd & rnea_dq() const
+  {
+    return this->dtau_dq;
+  }
+  const MatrixXd & rnea_dv() const
+  {
+    return this->dtau_dv;
+  }
+  const MatrixXd & rnea_da() const
+  {
+    return this->dtau_da;
+  }
+  const MatrixXd & aba_dq() const
+  {
+    return this->dddq_dq;
+  }
+  const MatrixXd & aba_dv() const
+  {
+    return this->dddq_dv;
+  }
+  const MatrixXd & aba_dtau() const
+  {
+    return this->dddq_dtau;
   }
 
   // One raw call: inputs x, outputs into `out`.
@@ -441,13 +553,45 @@ int main(int argc, char ** argv)
     pinocchio::nonLinearEffects(model, data, s.q, s.v);
     e_nle = std::max(e_nle, rel_err(data.nle, s.c + s.g));
   }
+  // The derivatives. data and g_q are reused across the states without zeroing, as in
+  // the timing loops below (computeGeneralizedGravityDerivatives wants g_q zeroed once).
+  double e_drnea_dq = 0, e_drnea_dv = 0, e_drnea_tau = 0;
+  double e_daba_dq = 0, e_daba_dv = 0, e_daba_minv = 0, e_daba_ddq = 0, e_dg = 0;
+  MatrixXd g_q = MatrixXd::Zero(model.nv, model.nv);
+  for (const State & s : states)
+  {
+    pinocchio::computeRNEADerivatives(model, data, s.q, s.v, s.a);
+    e_drnea_dq = std::max(e_drnea_dq, rel_err(data.dtau_dq, s.dtau_dq));
+    e_drnea_dv = std::max(e_drnea_dv, rel_err(data.dtau_dv, s.dtau_dv));
+    e_drnea_tau = std::max(e_drnea_tau, rel_err(data.tau, s.tau));
+    pinocchio::computeABADerivatives(model, data, s.q, s.v, s.tau);
+    e_daba_dq = std::max(e_daba_dq, rel_err(data.ddq_dq, s.dqdd_dq));
+    e_daba_dv = std::max(e_daba_dv, rel_err(data.ddq_dv, s.dqdd_dv));
+    e_daba_minv = std::max(e_daba_minv, rel_err(symmetric(data.Minv), s.minv));
+    e_daba_ddq = std::max(e_daba_ddq, rel_err(data.ddq, s.a));
+    pinocchio::computeGeneralizedGravityDerivatives(model, data, s.q, g_q);
+    e_dg = std::max(e_dg, rel_err(g_q, s.dg_dq));
+  }
+  const double e_drnea = std::max({e_drnea_dq, e_drnea_dv, e_drnea_tau});
+  const double e_daba = std::max({e_daba_dq, e_daba_dv, e_daba_minv, e_daba_ddq});
   std::cout << "Agreement with dyngen's generated values (max relative difference over the states):\n"
             << "  rnea vs inverse_dynamics:                         " << e_rnea << "\n"
             << "  crba (LOCAL) vs mass_matrix:                      " << e_crba_local << "\n"
             << "  crba (WORLD) vs mass_matrix:                      " << e_crba_world << "\n"
             << "  computeGeneralizedGravity vs gravity:             " << e_g << "\n"
-            << "  nonLinearEffects vs coriolis_vector + gravity:    " << e_nle << "\n";
-  const double e_max = std::max({e_rnea, e_crba_local, e_crba_world, e_g, e_nle});
+            << "  nonLinearEffects vs coriolis_vector + gravity:    " << e_nle << "\n"
+            << "  computeRNEADerivatives vs inverse_dynamics_derivatives:\n"
+            << "    dtau_dq vs dtau/dq:                             " << e_drnea_dq << "\n"
+            << "    dtau_dv vs dtau/dqd:                            " << e_drnea_dv << "\n"
+            << "    tau vs inverse_dynamics:                        " << e_drnea_tau << "\n"
+            << "  computeABADerivatives vs forward_dynamics_derivatives:\n"
+            << "    ddq_dq vs dqdd_dq:                              " << e_daba_dq << "\n"
+            << "    ddq_dv vs dqdd_dqd:                             " << e_daba_dv << "\n"
+            << "    Minv (symmetrised) vs dqdd_dtau:                " << e_daba_minv << "\n"
+            << "    ddq vs the state's qdd:                         " << e_daba_ddq << "\n"
+            << "  computeGeneralizedGravityDerivatives vs gravity_derivative: " << e_dg << "\n";
+  const double e_max =
+    std::max({e_rnea, e_crba_local, e_crba_world, e_g, e_nle, e_drnea, e_daba, e_dg});
   if (!(e_max <= kTolerance))
   {
     std::cout << "FAILED: numeric Pinocchio and dyngen differ by " << e_max << " > " << kTolerance
@@ -493,6 +637,32 @@ int main(int argc, char ** argv)
                                escape(data.nle.data());
                              }),
                      e_nle});
+  results.push_back({"inverse_dynamics_derivatives", "pinocchio_numeric",
+                     "computeRNEADerivatives (also tau, dtau/da = M upper)",
+                     time_fn(cfg, states,
+                             [&](const State & s) {
+                               pinocchio::computeRNEADerivatives(model, data, s.q, s.v, s.a);
+                               escape(data.dtau_dq.data());
+                               escape(data.dtau_dv.data());
+                             }),
+                     e_drnea});
+  results.push_back({"forward_dynamics_derivatives", "pinocchio_numeric",
+                     "computeABADerivatives (also ddq; Minv)",
+                     time_fn(cfg, states,
+                             [&](const State & s) {
+                               pinocchio::computeABADerivatives(model, data, s.q, s.v, s.tau);
+                               escape(data.ddq_dq.data());
+                               escape(data.ddq_dv.data());
+                               escape(data.Minv.data());
+                             }),
+                     e_daba});
+  results.push_back({"gravity_derivative", "pinocchio_numeric", "computeGeneralizedGravityDerivatives",
+                     time_fn(cfg, states,
+                             [&](const State & s) {
+                               pinocchio::computeGeneralizedGravityDerivatives(model, data, s.q, g_q);
+                               escape(g_q.data());
+                             }),
+                     e_dg});
 
   // ---- code generation
   std::string codegen_note;
@@ -520,11 +690,17 @@ int main(int argc, char ** argv)
       cg_g.build(flags);
       Generated<CodeGenNLE> cg_nle(model);
       cg_nle.build(flags);
-      std::cout << "  generated and compiled 4 functions in "
+      Generated<pinocchio::CodeGenRNEADerivatives<double>> cg_drnea(model);
+      cg_drnea.build(flags);
+      Generated<pinocchio::CodeGenABADerivatives<double>> cg_daba(model);
+      cg_daba.build(flags);
+      Generated<CodeGenGravityDerivatives> cg_dg(model);
+      cg_dg.build(flags);
+      std::cout << "  generated and compiled 7 functions in "
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
 
       // Check every generated function (both call paths) against dyngen.
-      double c_rnea = 0, c_crba = 0, c_g = 0, c_nle = 0;
+      double c_rnea = 0, c_crba = 0, c_g = 0, c_nle = 0, c_drnea = 0, c_daba = 0, c_dg = 0;
       for (const State & s : states)
       {
         cg_rnea.evalFunction(s.q, s.v, s.a);
@@ -545,10 +721,35 @@ int main(int argc, char ** argv)
         cg_nle.evalFunction(s.x_nle);
         cg_nle.call_raw(s.x_nle.data());
         c_nle = std::max({c_nle, rel_err(cg_nle.y(), s.c + s.g), rel_err(cg_nle.out, s.c + s.g)});
+        // Derivatives: the members evalFunction fills, and the raw output (row-major
+        // blocks dtau_dq, dtau_dv, dtau_da / ddq_dq, ddq_dv, Minv).
+        cg_drnea.evalFunction(s.q, s.v, s.a);
+        cg_drnea.call_raw(s.x_rnea.data());
+        c_drnea = std::max({c_drnea, rel_err(cg_drnea.rnea_dq(), s.dtau_dq),
+                            rel_err(cg_drnea.rnea_dv(), s.dtau_dv),
+                            rel_err(symmetric(cg_drnea.rnea_da()), s.m),
+                            rel_err(block_rm(cg_drnea.out, 0), s.dtau_dq),
+                            rel_err(block_rm(cg_drnea.out, 1), s.dtau_dv),
+                            rel_err(symmetric(block_rm(cg_drnea.out, 2)), s.m)});
+        cg_daba.evalFunction(s.q, s.v, s.tau);
+        cg_daba.call_raw(s.x_aba.data());
+        c_daba = std::max({c_daba, rel_err(cg_daba.aba_dq(), s.dqdd_dq),
+                           rel_err(cg_daba.aba_dv(), s.dqdd_dv),
+                           rel_err(symmetric(cg_daba.aba_dtau()), s.minv),
+                           rel_err(block_rm(cg_daba.out, 0), s.dqdd_dq),
+                           rel_err(block_rm(cg_daba.out, 1), s.dqdd_dv),
+                           rel_err(symmetric(block_rm(cg_daba.out, 2)), s.minv)});
+        cg_dg.evalFunction(s.q);
+        cg_dg.call_raw(s.q.data());
+        c_dg = std::max({c_dg, rel_err(block_rm(cg_dg.y(), 0), s.dg_dq),
+                         rel_err(block_rm(cg_dg.out, 0), s.dg_dq)});
       }
       std::cout << "  agreement with dyngen: rnea " << c_rnea << ", crba " << c_crba << ", gravity " << c_g
-                << ", nle " << c_nle << "\n\n";
-      const double c_max = std::max({c_rnea, c_crba, c_g, c_nle});
+                << ", nle " << c_nle << ",\n"
+                << "    rnea derivatives (dtau/dq, dtau/dqd, M) " << c_drnea
+                << ", aba derivatives (dqdd/dq, dqdd/dqd, Minv) " << c_daba << ", gravity derivative "
+                << c_dg << "\n\n";
+      const double c_max = std::max({c_rnea, c_crba, c_g, c_nle, c_drnea, c_daba, c_dg});
       if (!(c_max <= kTolerance))
       {
         std::cout << "FAILED: Pinocchio codegen and dyngen differ by " << c_max << " > " << kTolerance
@@ -612,6 +813,56 @@ int main(int argc, char ** argv)
                                    escape(cg_nle.out.data());
                                  }),
                          c_nle});
+      results.push_back({"inverse_dynamics_derivatives", "pinocchio_codegen",
+                         "CodeGenRNEADerivatives::evalFunction(q, v, a) (also dtau/da)",
+                         time_fn(cfg, states,
+                                 [&](const State & s) {
+                                   cg_drnea.evalFunction(s.q, s.v, s.a);
+                                   escape(cg_drnea.rnea_dq().data());
+                                   escape(cg_drnea.rnea_dv().data());
+                                 }),
+                         c_drnea});
+      results.push_back({"inverse_dynamics_derivatives", "pinocchio_codegen_raw",
+                         "generated partial_rnea_forward_zero (108 entries)",
+                         time_fn(cfg, states,
+                                 [&](const State & s) {
+                                   cg_drnea.call_raw(s.x_rnea.data());
+                                   escape(cg_drnea.out.data());
+                                 }),
+                         c_drnea});
+      results.push_back({"forward_dynamics_derivatives", "pinocchio_codegen",
+                         "CodeGenABADerivatives::evalFunction(q, v, tau) (no ddq)",
+                         time_fn(cfg, states,
+                                 [&](const State & s) {
+                                   cg_daba.evalFunction(s.q, s.v, s.tau);
+                                   escape(cg_daba.aba_dq().data());
+                                   escape(cg_daba.aba_dv().data());
+                                   escape(cg_daba.aba_dtau().data());
+                                 }),
+                         c_daba});
+      results.push_back({"forward_dynamics_derivatives", "pinocchio_codegen_raw",
+                         "generated partial_aba_forward_zero (108 entries)",
+                         time_fn(cfg, states,
+                                 [&](const State & s) {
+                                   cg_daba.call_raw(s.x_aba.data());
+                                   escape(cg_daba.out.data());
+                                 }),
+                         c_daba});
+      results.push_back({"gravity_derivative", "pinocchio_codegen",
+                         "CodeGenGravityDerivatives::evalFunction(q) (ours)",
+                         time_fn(cfg, states,
+                                 [&](const State & s) {
+                                   cg_dg.evalFunction(s.q);
+                                   escape(cg_dg.y().data());
+                                 }),
+                         c_dg});
+      results.push_back({"gravity_derivative", "pinocchio_codegen_raw", "generated partial_gravity_forward_zero",
+                         time_fn(cfg, states,
+                                 [&](const State & s) {
+                                   cg_dg.call_raw(s.q.data());
+                                   escape(cg_dg.out.data());
+                                 }),
+                         c_dg});
     }
     catch (const std::exception & e)
     {
