@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# dyngen side by side with Pinocchio (numeric and CppADCodeGen code generation, dynamics
-# and their derivatives) on the
-# Stanford arm with the Robotics Toolbox parameters. Not part of CI; nothing in the
-# product depends on it. See README.md beside this file.
+# dyngen side by side with Pinocchio (numeric and CppADCodeGen code generation; the
+# dynamics and their derivatives) on the Stanford arm with the Robotics Toolbox
+# parameters. Not part of CI; nothing in the product depends on it. See README.md
+# beside this file.
 #
 #   bash tests/pinocchio/run.sh            # full timing
 #   bash tests/pinocchio/run.sh --quick    # quick timing (also DYNGEN_BENCH_QUICK=1)
