@@ -646,6 +646,7 @@ impl Bench {
             qdd: taus[k],
             ..ring[k]
         });
+        #[allow(clippy::type_complexity)]
         let worst = |f: &dyn Fn(&State<N>) -> (Vec<f64>, Vec<f64>), ring: &[State<N>; RING]| {
             ring.iter().fold(0.0f64, |m, s| {
                 let (gen, reference) = f(s);

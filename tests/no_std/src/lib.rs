@@ -8,7 +8,7 @@
 #![no_std]
 
 use dyngen::nalgebra::{SMatrix, SVector};
-use dyngen::{Derivatives, Dynamics};
+use dyngen::Derivatives;
 
 dyngen_macros::dynamics! {
     /// The planar 2R arm (vertical plane, gravity g₀ along −y₀), fully symbolic.
@@ -122,7 +122,7 @@ pub fn exercise() -> f64 {
 #[cfg(feature = "alloc")]
 pub fn exercise_alloc() -> f64 {
     let p = Features3Params::from_values([0.5; Features3::PARAMETER_NAMES.len()]);
-    let m = <Features3 as Dynamics<3, { Features3::K }>>::model(&p);
+    let m = <Features3 as dyngen::Dynamics<3, { Features3::K }>>::model(&p);
     let tau =
         dyngen::numeric::inverse_dynamics(&Features3::model(&p), &[0.1; 3], &[0.2; 3], &[0.3; 3]);
     m.dof() as f64 + tau.map_or(-1.0, |t| t.iter().sum())
