@@ -38,7 +38,7 @@
 use dual::Dual;
 use dyngen::nalgebra::{SMatrix, SVector};
 use dyngen::{Derivatives, Dynamics, JointKind};
-use robots::planar2r::{Planar2R, Planar2RParams};
+use robots::planar2r::{self, Planar2R};
 use robots::{
     anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5,
     Anthropomorphic3R, CurvedWrist, Cylindrical, Panda, PandaUrdf, PandaUrdfParams, Puma560, Scara,
@@ -60,28 +60,6 @@ const RING: usize = 64;
 /// The ring's seed; `examples/pinocchio_states.rs` uses the same.
 const SEED: u64 = 0x5EED_BE9C;
 
-/// The planar 2R arm's parameters for the benchmark (the numbers of the 2R tests):
-/// l₁ = 0.7, l₂ = 0.5, d₁ = 0.3, d₂ = 0.2 m; m₁ = 3, m₂ = 2 kg;
-/// I_zz1 = 0.1, I_zz2 = 0.05, I_xx1 = 0.02, I_yy1 = 0.09, I_xx2 = 0.01,
-/// I_yy2 = 0.045 kg·m²; g₀ = 9.81 m/s². Timing does not depend on the values.
-fn planar2r_params() -> Planar2RParams {
-    Planar2RParams {
-        l1: 0.7,
-        l2: 0.5,
-        d1: 0.3,
-        d2: 0.2,
-        m1: 3.0,
-        m2: 2.0,
-        Izz1: 0.1,
-        Izz2: 0.05,
-        Ixx1: 0.02,
-        Iyy1: 0.09,
-        Ixx2: 0.01,
-        Iyy2: 0.045,
-        g0: 9.81,
-    }
-}
-
 fn main() {
     let cfg = Config::from_env_and_args();
     let mut bench = Bench::new(cfg);
@@ -89,7 +67,7 @@ fn main() {
 
     // One line per robot: type, N, K, parameters, stroke of its prismatic joints (m;
     // the ranges of the tests).
-    bench.robot::<Planar2R, 2, { Planar2R::K }>(&planar2r_params(), (0.0, 0.0));
+    bench.robot::<Planar2R, 2, { Planar2R::K }>(&planar2r::sample_params(), (0.0, 0.0));
     bench.robot::<Anthropomorphic3R, 3, { Anthropomorphic3R::K }>(
         &anthropomorphic::sample_params(),
         (0.0, 0.0),
@@ -107,7 +85,7 @@ fn main() {
 
     // The derivative functions (every robot here has `derivatives: true`), against
     // the generated generic functions on dual numbers, one direction per call.
-    derivatives!(bench, Planar2R, 2, &planar2r_params(), (0.0, 0.0));
+    derivatives!(bench, Planar2R, 2, &planar2r::sample_params(), (0.0, 0.0));
     derivatives!(
         bench,
         Anthropomorphic3R,

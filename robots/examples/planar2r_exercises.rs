@@ -12,24 +12,6 @@
 use dyngen::nalgebra::{Matrix2, Vector2};
 use robots::{Planar2R, Planar2RParams};
 
-fn params() -> Planar2RParams {
-    Planar2RParams {
-        l1: 0.7,
-        l2: 0.5,
-        d1: 0.3,
-        d2: 0.2,
-        m1: 3.0,
-        m2: 2.0,
-        Ixx1: 0.02,
-        Iyy1: 0.09,
-        Izz1: 0.1,
-        Ixx2: 0.01,
-        Iyy2: 0.045,
-        Izz2: 0.05,
-        g0: 9.81,
-    }
-}
-
 /// A few states (q, q̇) spread over the joint space.
 fn states() -> Vec<(Vector2<f64>, Vector2<f64>)> {
     (0..64)
@@ -94,7 +76,7 @@ fn main() {
     );
     let balanced = Planar2RParams {
         d2: 0.0,
-        ..params()
+        ..robots::planar2r::sample_params()
     };
     let a = Planar2R::coefficients(&balanced);
     let mut worst_c = 0.0f64;
@@ -130,7 +112,7 @@ fn main() {
     let point = Planar2RParams {
         d2: 0.0,
         Izz2: 0.0,
-        ..params()
+        ..robots::planar2r::sample_params()
     };
     let a = Planar2R::coefficients(&point);
     let q = Vector2::new(0.3, 1.1);
@@ -153,7 +135,7 @@ fn main() {
 
     // 2. M positive definite for every q.
     println!("\n2. Why is M(q) positive definite for every q?");
-    let p = params();
+    let p = robots::planar2r::sample_params();
     let a = Planar2R::coefficients(&p);
     // From the definitions:
     //   M22 = a3 = Izz2 + m2 d2² > 0,

@@ -17,3 +17,23 @@ dyngen_macros::dynamics! {
         ],
     }
 }
+
+/// The lecture notes' numbers: links of 0.7 and 0.5 m with their centres of mass 0.3 and
+/// 0.2 m from the joints, 3 and 2 kg, inertias about the centres of mass, g₀ = 9.81 m/s².
+pub fn sample_params() -> Planar2RParams {
+    Planar2RParams {
+        l1: 0.7,
+        l2: 0.5,
+        d1: 0.3,
+        d2: 0.2,
+        m1: 3.0,
+        m2: 2.0,
+        Ixx1: 0.02,
+        Iyy1: 0.09,
+        Izz1: 0.1,
+        Ixx2: 0.01,
+        Iyy2: 0.045,
+        Izz2: 0.05,
+        g0: 9.81,
+    }
+}

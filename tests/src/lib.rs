@@ -382,3 +382,28 @@ pub fn against_fixture<R: Dynamics<N, K>, const N: usize, const K: usize>(
     }
     w
 }
+
+/// `tests/data/<arm>_pinocchio.json`, the values `tests/data/pinocchio_urdf.py` wrote
+/// with Pinocchio (schema in tests/data/README.md).
+pub fn pinocchio_fixture(arm: &str) -> serde_json::Value {
+    let path = format!("{}/data/{arm}_pinocchio.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).expect("json")
+}
+
+/// A fixture's JSON array of numbers as a vector.
+pub fn json_vector<const N: usize>(v: &serde_json::Value) -> SVector<f64, N> {
+    let xs: Vec<f64> = v
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    SVector::from_column_slice(&xs)
+}
+
+/// A fixture's JSON array of rows as an N×N matrix.
+pub fn json_matrix<const N: usize>(v: &serde_json::Value) -> SMatrix<f64, N, N> {
+    let rows = v.as_array().expect("rows");
+    SMatrix::from_fn(|i, j| rows[i][j].as_f64().expect("number"))
+}

@@ -237,25 +237,12 @@ macro_rules! derivative_tests {
     };
 }
 
-fn planar2r_params() -> robots::Planar2RParams {
-    robots::Planar2RParams {
-        l1: 0.7,
-        l2: 0.5,
-        d1: 0.3,
-        d2: 0.2,
-        m1: 3.0,
-        m2: 2.0,
-        Izz1: 0.1,
-        Izz2: 0.05,
-        Ixx1: 0.02,
-        Iyy1: 0.09,
-        Ixx2: 0.01,
-        Iyy2: 0.045,
-        g0: 9.81,
-    }
-}
-
-derivative_tests!(planar2r, robots::Planar2R, planar2r_params(), (0.0, 0.0));
+derivative_tests!(
+    planar2r,
+    robots::Planar2R,
+    robots::planar2r::sample_params(),
+    (0.0, 0.0)
+);
 
 dyngen_macros::dynamics! {
     /// A parameter inside a twist (the Newton–Euler form does not apply: the derivative
@@ -354,22 +341,8 @@ fn against_pinocchio<R: Derivatives<N, K>, const N: usize, const K: usize>(
     arm: &str,
     params: &R::Params,
 ) -> f64 {
-    let path = format!("{}/data/{arm}_pinocchio.json", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("fixture");
-    let data: serde_json::Value = serde_json::from_str(&text).expect("json");
-    let vector = |v: &serde_json::Value| -> SVector<f64, N> {
-        let xs: Vec<f64> = v
-            .as_array()
-            .expect("array")
-            .iter()
-            .map(|x| x.as_f64().expect("number"))
-            .collect();
-        SVector::from_column_slice(&xs)
-    };
-    let matrix = |v: &serde_json::Value| -> SMatrix<f64, N, N> {
-        let rows = v.as_array().expect("rows");
-        SMatrix::from_fn(|i, j| rows[i][j].as_f64().expect("number"))
-    };
+    let data = pinocchio_fixture(arm);
+    let (vector, matrix) = (json_vector::<N>, json_matrix::<N>);
     let a = R::coefficients(params);
     let mut worst = 0.0f64;
     let states = data["states"].as_array().expect("states");

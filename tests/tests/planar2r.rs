@@ -59,27 +59,9 @@ fn coefficients_are_the_textbook_groups() {
     }
 }
 
-fn sample_params() -> Planar2RParams {
-    Planar2RParams {
-        l1: 0.7,
-        l2: 0.5,
-        d1: 0.3,
-        d2: 0.2,
-        m1: 3.0,
-        m2: 2.0,
-        Izz1: 0.1,
-        Izz2: 0.05,
-        Ixx1: 0.02,
-        Iyy1: 0.09,
-        Ixx2: 0.01,
-        Iyy2: 0.045,
-        g0: 9.81,
-    }
-}
-
 #[test]
 fn closed_forms_of_the_textbook() {
-    let p = sample_params();
+    let p = robots::planar2r::sample_params();
     let a = Planar2R::coefficients(&p);
     let mut rng = Rng(7);
     for _ in 0..100 {
@@ -109,7 +91,8 @@ fn closed_forms_of_the_textbook() {
 
 #[test]
 fn against_the_numeric_reference() {
-    let w = against_numeric::<Planar2R, 2, 5>(&sample_params(), 200, 1, (0.0, 0.0));
+    let w =
+        against_numeric::<Planar2R, 2, 5>(&robots::planar2r::sample_params(), 200, 1, (0.0, 0.0));
     assert!(
         w.mass <= 1e-10 && w.gravity <= 1e-10 && w.coriolis <= 1e-10 && w.tau <= 1e-10,
         "{w:?}"
@@ -131,7 +114,7 @@ fn against_the_numeric_reference() {
 
 #[test]
 fn physical_properties() {
-    let ph = physics::<Planar2R, 2, 5>(&sample_params(), 200, 3, (0.0, 0.0));
+    let ph = physics::<Planar2R, 2, 5>(&robots::planar2r::sample_params(), 200, 3, (0.0, 0.0));
     assert!(ph.asymmetry == 0.0, "{ph:?}");
     assert!(ph.min_eig_ratio > 0.0, "{ph:?}");
     assert!(ph.skew < 1e-7, "{ph:?}");
@@ -140,11 +123,11 @@ fn physical_properties() {
 
 #[test]
 fn forward_dynamics_regressor_energies() {
-    let ex = extended::<Planar2R, 2, 5>(&sample_params(), 100, 4, (0.0, 0.0));
+    let ex = extended::<Planar2R, 2, 5>(&robots::planar2r::sample_params(), 100, 4, (0.0, 0.0));
     assert!(ex.forward_inverse < 1e-9 && ex.regressor < 1e-12, "{ex:?}");
     assert!(ex.kinetic < 1e-12 && ex.potential < 1e-12, "{ex:?}");
     let drift = energy_balance::<Planar2R, 2, 5>(
-        &sample_params(),
+        &robots::planar2r::sample_params(),
         nalgebra::Vector2::new(0.3, -0.2),
         1e-3,
         1000,

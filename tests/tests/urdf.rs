@@ -6,6 +6,7 @@
 
 use dyngen::{numeric, Convention, Dynamics};
 use dyngen_macros::dynamics;
+use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture};
 use nalgebra::{SMatrix, SVector};
 
 dynamics! {
@@ -31,27 +32,6 @@ dynamics! {
 
 const TOL: f64 = 1e-12;
 
-fn fixture(arm: &str) -> serde_json::Value {
-    let path = format!("{}/data/{arm}_pinocchio.json", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).expect("json")
-}
-
-fn vector<const N: usize>(v: &serde_json::Value) -> SVector<f64, N> {
-    let xs: Vec<f64> = v
-        .as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect();
-    SVector::from_column_slice(&xs)
-}
-
-fn matrix<const N: usize>(v: &serde_json::Value) -> SMatrix<f64, N, N> {
-    let rows = v.as_array().expect("rows");
-    SMatrix::from_fn(|i, j| rows[i][j].as_f64().expect("number"))
-}
-
 /// The largest entry-wise difference relative to max(1, |reference|).
 fn rel<const R: usize, const C: usize>(x: &SMatrix<f64, R, C>, y: &SMatrix<f64, R, C>) -> f64 {
     x.iter()
@@ -66,7 +46,7 @@ fn against_pinocchio<R: Dynamics<N, K>, const N: usize, const K: usize>(
     arm: &str,
     params: &R::Params,
 ) -> (f64, f64) {
-    let data = fixture(arm);
+    let data = pinocchio_fixture(arm);
     let a = R::coefficients(params);
     let model = R::model(params);
     assert_eq!(model.convention, Convention::General);
@@ -75,15 +55,15 @@ fn against_pinocchio<R: Dynamics<N, K>, const N: usize, const K: usize>(
     let (mut worst, mut worst_numeric) = (0.0f64, 0.0f64);
     for s in states {
         let (q, qd, qdd) = (
-            vector::<N>(&s["q"]),
-            vector::<N>(&s["qd"]),
-            vector::<N>(&s["qdd"]),
+            json_vector::<N>(&s["q"]),
+            json_vector::<N>(&s["qd"]),
+            json_vector::<N>(&s["qdd"]),
         );
         let (tau, m, g, c) = (
-            vector::<N>(&s["tau"]),
-            matrix::<N>(&s["M"]),
-            vector::<N>(&s["g"]),
-            vector::<N>(&s["c"]),
+            json_vector::<N>(&s["tau"]),
+            json_matrix::<N>(&s["M"]),
+            json_vector::<N>(&s["g"]),
+            json_vector::<N>(&s["c"]),
         );
         worst = worst
             .max(rel(&R::inverse_dynamics(&q, &qd, &qdd, &a), &tau))
@@ -147,7 +127,7 @@ fn joints_and_masses_as_pinocchio_reads_them() {
         ("panda", PandaUrdf::model(&PandaUrdfParams::default())),
         ("z1", Z1Urdf::model(&Z1UrdfParams::default())),
     ] {
-        let data = fixture(arm);
+        let data = pinocchio_fixture(arm);
         let joints = data["joints"].as_array().expect("joints");
         assert_eq!(joints.len(), model.dof(), "{arm}");
         let total: f64 = model.links.iter().map(|l| l.mass).sum();
