@@ -431,11 +431,12 @@ fn count_ops(ts: proc_macro2::TokenStream, mul: &mut usize, add: &mut usize) {
 }
 
 /// The emitted operation counts (`OPERATIONS`, `OPERATION_COUNTS`) are the operators
-/// actually written in each function's body, for the 2R and the Stanford arm, with and
-/// without the derivative functions (`--derivatives`).
+/// actually written in each function's body, for the 2R arm, the Stanford arm and an
+/// arm with absorbed joint offsets (their q_i + offset counted), with and without the
+/// derivative functions (`--derivatives`).
 #[test]
 fn operation_counts_match_the_emitted_code() {
-    let cases = ["planar2r.dyn", "stanford.dyn"]
+    let cases = ["planar2r.dyn", "stanford.dyn", "offsets.dyn"]
         .into_iter()
         .flat_map(|f| [(f, false), (f, true)]);
     for (file, derivatives) in cases {
@@ -527,13 +528,14 @@ fn operation_counts_match_the_emitted_code() {
             let mut calls = text.matches("sin_cos (").count();
             for (at, _) in text.match_indices("sin_cos_all ([") {
                 // Top-level elements of the array: commas at bracket depth 0, up to
-                // its closing bracket (the formatted file may end it with a comma).
+                // its closing bracket (the formatted file may end it with a comma);
+                // an absorbed offset's `convert::<f64, T>(o)` has a comma in `<>`.
                 let (mut depth, mut elems, mut empty) = (0i32, 0, true);
                 for ch in text[at + "sin_cos_all ([".len()..].chars() {
                     match ch {
-                        '[' | '(' => depth += 1,
+                        '[' | '(' | '<' => depth += 1,
                         ']' | ')' if depth == 0 => break,
-                        ']' | ')' => depth -= 1,
+                        ']' | ')' | '>' => depth -= 1,
                         ',' if depth == 0 => {
                             elems += usize::from(!empty);
                             empty = true;

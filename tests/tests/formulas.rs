@@ -5,9 +5,24 @@
 //! coefficient definition with `coefficients()` (the text must not drift from the code).
 
 use dyngen::Dynamics;
+use dyngen_macros::dynamics;
 use dyngen_tests::*;
 use nalgebra::{SMatrix, SVector};
-use robots::{Planar2R, Scara, Stanford};
+use robots::{CurvedWrist, Planar2R, Scara, Stanford};
+
+// dyngen-cli/examples/offsets.dyn: two offsets absorbed into their joint angles (the
+// formulas print sin/cos of q1 + 0.3 and q2 − 100°, and of their sums), a 55° twist,
+// an exact right-angle offset.
+dynamics! {
+    robot Offsets3 {
+        gravity: [0, -g0, 0],
+        joints: [
+            revolute { theta: q1 + 0.3,    d: 0.2,  a: 0.3,  alpha: 0 },
+            revolute { theta: q2 - 100deg, d: 0,    a: 0.25, alpha: 55deg },
+            revolute { theta: q3 + 90deg,  d: 0.05, a: 0.1,  alpha: 90deg },
+        ],
+    }
+}
 
 /// A recursive-descent evaluator of the formula text: numbers (integers, decimals),
 /// names (a_k, q_i, qd_i, ...), `sin(...)`, `cos(...)`, `+ - * / ^` (integer powers)
@@ -299,7 +314,8 @@ fn tex(t: &str, var: &dyn Fn(&str) -> Option<f64>) -> f64 {
     Tex::run(t, var)
 }
 
-/// The printed text and LaTeX of M, C, c and g of three arms against their functions.
+/// The printed text and LaTeX of M, C, c and g of five arms (two with absorbed joint
+/// offsets) against their functions.
 #[test]
 fn printed_formulas_agree_with_generated_code() {
     macro_rules! check {
@@ -334,6 +350,25 @@ fn printed_formulas_agree_with_generated_code() {
     check!(Planar2R, 1);
     check!(Scara, 3);
     check!(Stanford, 5);
+    check!(CurvedWrist, 7);
+    check!(Offsets3, 9);
+}
+
+/// The absorbed offsets are written out where the angles are (`cos(q1+q2-1.44…)`), and
+/// the sines and cosines of the 55° twist print as decimals, not as a tiny common
+/// factor of huge integers.
+#[test]
+fn absorbed_offsets_print_in_the_angles() {
+    let g1 = Offsets3::GRAVITY_FORMULAS[0];
+    // 0.3 − 100° = −1.4453292519943295 rad (to within the last digit's rounding).
+    assert!(g1.contains("cos(q1+0.3)"), "{g1}");
+    assert!(g1.contains("cos(q1+q2-1.44532925199"), "{g1}");
+    for f in Offsets3::MASS_MATRIX_FORMULAS
+        .iter()
+        .chain(&Offsets3::GRAVITY_FORMULAS)
+    {
+        assert!(!f.contains("0.0000000"), "{f}");
+    }
 }
 
 /// The 2R arm's printed C as in docs/derivation.md.

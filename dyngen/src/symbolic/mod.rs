@@ -159,6 +159,11 @@ impl Derivation {
     pub fn a_start(&self) -> usize {
         ring::GROUPS.len() * self.n()
     }
+    /// Joint `j`'s offset absorbed into its angle (radians): its s_j, c_j are sin and
+    /// cos of q_j + offset ([`setup::absorbed_offset`]); `None` for the other joints.
+    pub fn absorbed_offset(&self, j: usize) -> Option<f64> {
+        setup::absorbed_offset(&self.spec, j)
+    }
     /// Name of a stage-2 variable: s1…, c1…, q1…, qd1…, qdd1…, sg1… (sign of q̇), a1….
     pub fn var_name(&self, v: usize) -> String {
         let n = self.n();

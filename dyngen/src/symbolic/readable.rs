@@ -540,7 +540,16 @@ fn content(cs: &[Ratio]) -> Ratio {
     } else {
         1
     };
-    Ratio::new(sign * num.max(1), den).unwrap_or(Ratio::ONE)
+    let k = Ratio::new(sign * num.max(1), den).unwrap_or(Ratio::ONE);
+    // Factoring is for short exact numbers, 1/2·(3 cos q₂ + 5 sin q₂). Where the content
+    // or a quotient would print as a decimal (the rationals of a constant angle's sine
+    // and cosine have denominators near 2⁵⁵), 1e-19·(7.9e17 cos … + 2.1e17 cos …) would
+    // hide the terms' own numbers: keep those.
+    let big = |r: Ratio| r.den > 1 << 53 || r.num.abs() > 1 << 53;
+    if big(k) || cs.iter().any(|c| big(divide(*c, k))) {
+        return Ratio::int(sign);
+    }
+    k
 }
 
 fn divide(c: Ratio, by: Ratio) -> Ratio {
@@ -610,8 +619,32 @@ impl Printer<'_> {
             s.push_str(&q);
             parts += 1;
         }
-        let simple = parts == 1 && freq.iter().all(|k| k.abs() <= 1);
+        // θ_j = q_j + o_j where joint j's offset is absorbed: n·θ = n·q + Σ n_j o_j.
+        let phase: f64 = freq
+            .iter()
+            .enumerate()
+            .filter_map(|(j, &k)| Some(f64::from(k) * self.d.absorbed_offset(j)?))
+            .sum();
+        if phase != 0.0 {
+            s.push_str(&signed(phase));
+        }
+        let simple = parts == 1 && freq.iter().all(|k| k.abs() <= 1) && phase == 0.0;
         (s, simple)
+    }
+
+    /// sin or cos of joint j's angle to the power e: `sin(q2)^2`, `\sin^{2} q_{2}`, with
+    /// the offset written out where it is absorbed (`cos(q6-1.7453292519943295)`).
+    fn single(&self, j: usize, sin: bool, e: u16) -> String {
+        let fun = if sin { "sin" } else { "cos" };
+        let phase = self.d.absorbed_offset(j).map(signed);
+        match (self.style, e, phase) {
+            (Style::Text, 1, p) => format!("{fun}(q{}{})", j + 1, p.unwrap_or_default()),
+            (Style::Text, _, p) => format!("{fun}(q{}{})^{e}", j + 1, p.unwrap_or_default()),
+            (Style::Latex, 1, None) => format!("\\{fun} q_{{{}}}", j + 1),
+            (Style::Latex, _, None) => format!("\\{fun}^{{{e}}} q_{{{}}}", j + 1),
+            (Style::Latex, 1, Some(p)) => format!("\\{fun}(q_{{{}}}{p})", j + 1),
+            (Style::Latex, _, Some(p)) => format!("\\{fun}^{{{e}}}(q_{{{}}}{p})", j + 1),
+        }
     }
 
     fn factor(&self, f: &Factor) -> Option<String> {
@@ -629,15 +662,7 @@ impl Printer<'_> {
             Factor::Product(p) => {
                 let parts: Vec<String> = p
                     .iter()
-                    .map(|(j, sin, e)| {
-                        let fun = if *sin { "sin" } else { "cos" };
-                        match (self.style, e) {
-                            (Style::Text, 1) => format!("{fun}(q{})", j + 1),
-                            (Style::Text, _) => format!("{fun}(q{})^{e}", j + 1),
-                            (Style::Latex, 1) => format!("\\{fun} q_{{{}}}", j + 1),
-                            (Style::Latex, _) => format!("\\{fun}^{{{e}}} q_{{{}}}", j + 1),
-                        }
-                    })
+                    .map(|(j, sin, e)| self.single(*j, *sin, *e))
                     .collect();
                 Some(parts.join(self.mul()))
             }
@@ -845,6 +870,15 @@ pub fn render_with(
         coefficient: Some(coefficient),
     }
     .entry(r)
+}
+
+/// `+x` or `-x`, x's shortest round-trip decimal: `+0.15`, `-1.7453292519943295`.
+fn signed(x: f64) -> String {
+    if x < 0.0 {
+        format!("-{}", -x)
+    } else {
+        format!("+{x}")
+    }
 }
 
 #[cfg(test)]

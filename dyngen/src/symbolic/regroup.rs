@@ -5,9 +5,9 @@
 //! a₁…a_K are a basis of the ℚ-span of all p_t, built greedily in a fixed order
 //! (entries M₁₁, M₁₂, …, M_NN, then g₁…g_N; within an entry, monomials by degree,
 //! then by exponents) from the p_t themselves, each scaled to coprime integer
-//! coefficients with a positive leading term (or, where those integers would be longer
-//! than an `f64`'s 53 bits, as with the sines and cosines of constant angles, scaled to
-//! a leading coefficient 1). Each p_t is then an exact rational
+//! coefficients with a positive leading term (or, where those integers would exceed
+//! 10⁶, as with the sines and cosines of constant angles, scaled to a leading
+//! coefficient 1). Each p_t is then an exact rational
 //! combination of the a_k, so every entry becomes linear in a.
 
 use super::ring::{Layout, Poly};
@@ -44,9 +44,13 @@ fn axpy(y: &mut Sparse, f: &Rational, x: &Sparse) {
     }
 }
 
-/// Whether numerator and denominator have at most 53 bits (as long as an `f64`'s).
+/// Whether numerator and denominator are at most 10⁶: the integers of a coefficient
+/// scaled to coprime integers stay short to read, and a_k stays of the size of its
+/// physical terms. (With the sines and cosines of constant angles, coprime integers
+/// near 10¹⁵ made a_k ~10¹³ and its regressor column ~10⁻¹⁶, which a least-squares
+/// identification would take for a rank deficiency.)
 fn short(r: &Rational) -> bool {
-    let fits = |x: Integer| i128::try_from(x).is_ok_and(|v| v.unsigned_abs() <= 1 << 53);
+    let fits = |x: Integer| i128::try_from(x).is_ok_and(|v| v.unsigned_abs() <= 1_000_000);
     fits(r.numerator()) && fits(r.denominator())
 }
 

@@ -5,6 +5,10 @@
 //! sine and cosine are numbers that the coefficients absorb, and s² + c² = 1 holds
 //! exactly. Only an angle with a parameter in it gets a (sin, cos) pair of tail
 //! variables, evaluated numerically in `coefficients()`.
+//!
+//! A revolute joint's constant offset that is not a multiple of π/2 is not expanded at
+//! all: it is absorbed into the joint's angle ([`absorbed_offset`]), so the derivation's
+//! s_i, c_i are sin and cos of q_i + offset, and the generated code computes them so.
 
 use super::placement::{self, Placement, M3};
 use super::ring::{Layout, Poly, V3};
@@ -203,6 +207,25 @@ fn contains_pi(e: &Expr) -> bool {
     }
 }
 
+/// Joint `i`'s constant offset o in radians, where it is absorbed into the joint angle:
+/// a revolute DH joint whose θ_i = q_i + o has o without a parameter and not a
+/// multiple of π/2. The dynamics in θ_i are those of the arm without the offset (θ̇_i =
+/// q̇_i), so the derivation uses s_i = sin θ_i, c_i = cos θ_i, and sin o, cos o never
+/// multiply the polynomials: expanding cos(q + o) = c cos o − s sin o with rational
+/// cos o, sin o of denominators near 2⁵⁵ made a seven-joint arm's kinetic energy 5×
+/// slower to derive. Multiples of π/2 stay exact (they only swap and negate s_i, c_i).
+pub fn absorbed_offset(spec: &RobotSpec, i: usize) -> Option<f64> {
+    let j = &spec.joints[i];
+    if spec.convention == Convention::General
+        || j.kind != JointKind::Revolute
+        || quarter_turns(&j.theta).is_some()
+    {
+        return None;
+    }
+    let (r, p) = j.theta.as_rational_plus_pi()?;
+    Some(p.to_f64().mul_add(std::f64::consts::PI, r.to_f64()))
+}
+
 /// Builds stage 1 from the spec.
 pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
     let kinds: Vec<JointKind> = spec.joints.iter().map(|j| j.kind).collect();
@@ -220,7 +243,7 @@ pub fn setup(spec: &RobotSpec) -> Result<Setup, DeriveError> {
                 let previous = i.checked_sub(1).map(|k| spec.joints[k].axis);
                 lower_general(&layout, &tail, i, j, previous)
             } else {
-                lower_joint(&layout, &tail, i, j)
+                lower_joint(&layout, &tail, i, j, absorbed_offset(spec, i).is_some())
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -300,18 +323,25 @@ fn tail_var_name(t: &TailVar) -> String {
     }
 }
 
-/// Joint `i`'s slots as polynomials: θ_i = q_i + offset (revolute) or d_i + q_i
-/// (prismatic), α_i, a_i, and its inertial and friction values.
+/// Joint `i`'s slots as polynomials: θ_i = q_i + offset (revolute; the offset left out
+/// where it is `absorbed`, see [`absorbed_offset`]) or d_i + q_i (prismatic), α_i, a_i,
+/// and its inertial and friction values.
 fn lower_joint(
     layout: &Layout,
     tail: &[TailVar],
     i: usize,
     j: &super::spec::JointSpec,
+    absorbed: bool,
 ) -> Result<JointPolys, DeriveError> {
     let lower = |e: &Expr| lower(layout, tail, e);
     // The same (cos, sin) the base rotation uses.
     let trig = |e: &Expr| trig_of(layout, tail, e);
     let (cos_theta, sin_theta, d) = match j.kind {
+        JointKind::Revolute if absorbed => (
+            layout.var(layout.c(i)),
+            layout.var(layout.s(i)),
+            lower(&j.d)?,
+        ),
         JointKind::Revolute => {
             // θ = q + offset: cos θ = c·cos o − s·sin o, sin θ = s·cos o + c·sin o.
             let (co, so) = trig(&j.theta);
@@ -362,7 +392,7 @@ fn lower_general(
     // Its DH slots are zero (θ_i = q_i or d_i = q_i, α = a = 0), so the DH lowering
     // gives its joint motion, mass and friction; the placement and the turned inertial
     // data are what a general joint adds.
-    let mut lowered = lower_joint(layout, tail, i, j)?;
+    let mut lowered = lower_joint(layout, tail, i, j, false)?;
     let align = placement::alignment(j.axis);
     let mut chain = previous
         .map(|u| placement::inverse(&placement::alignment(u)))

@@ -252,7 +252,14 @@ pub(super) fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) 
             .iter()
             .map(|i| {
                 let k = Literal::usize_unsuffixed(*i);
-                quote!(q.data.0[0][#k])
+                match d.absorbed_offset(*i) {
+                    // s_i, c_i of θ_i = q_i + offset (the derivation's angle).
+                    Some(o) => {
+                        let o = tlit(o);
+                        quote!(q.data.0[0][#k] + #o)
+                    }
+                    None => quote!(q.data.0[0][#k]),
+                }
             })
             .collect();
         match joints.len() {

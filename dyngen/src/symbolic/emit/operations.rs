@@ -92,11 +92,17 @@ pub(super) fn table(d: &Derivation) -> Vec<Row> {
     rows.iter()
         .map(|(name, (bm, ba), prog, (em, ea))| {
             let c = prog.counts();
-            let sc = sin_cos_joints(d, prog);
+            let joints = sin_cos_joints(d, prog);
+            let sc = joints.len();
+            // q_i + offset before the sine and cosine of an absorbed offset's joint.
+            let shifts = joints
+                .iter()
+                .filter(|&&j| d.absorbed_offset(j).is_some())
+                .count();
             (
                 *name,
                 [*bm, *ba, 0, sc],
-                [c.mul + em, c.add + ea, c.div, sc],
+                [c.mul + em, c.add + ea + shifts, c.div, sc],
             )
         })
         .collect()
@@ -158,7 +164,7 @@ pub(super) fn sin_cos_calls(d: &Derivation) -> usize {
 
 /// The joints whose sine or cosine the program reads (the prologue evaluates exactly
 /// those).
-fn sin_cos_joints(d: &Derivation, prog: &Program) -> usize {
+fn sin_cos_joints(d: &Derivation, prog: &Program) -> BTreeSet<usize> {
     let n = d.n();
     let mut joints = BTreeSet::new();
     for ins in &prog.instrs {
@@ -178,7 +184,7 @@ fn sin_cos_joints(d: &Derivation, prog: &Program) -> usize {
             }
         }
     }
-    joints.len()
+    joints
 }
 
 /// Operation counts of evaluating `polys` term by term, with no sharing:
