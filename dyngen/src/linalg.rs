@@ -76,6 +76,28 @@ impl<T: RealField + Copy, const N: usize> Ldlt<T, N> {
         Ok(Ldlt { l, inv_d })
     }
 
+    /// The factorisation from its parts: L's entries strictly below the diagonal (the
+    /// rest of `l` is not read) and the reciprocal pivots 1/d_j, which must be positive
+    /// (as a factorisation that [`Ldlt::new`] or a generated `forward_dynamics_factored`
+    /// made has them).
+    pub fn from_factors(l: SMatrix<T, N, N>, inv_pivots: SVector<T, N>) -> Self {
+        Ldlt {
+            l,
+            inv_d: inv_pivots,
+        }
+    }
+
+    /// L: the unit lower triangular factor's entries strictly below the diagonal (the
+    /// entries on and above it are not L's).
+    pub fn factor(&self) -> &SMatrix<T, N, N> {
+        &self.l
+    }
+
+    /// The reciprocal pivots 1/d_j of D.
+    pub fn inv_pivots(&self) -> &SVector<T, N> {
+        &self.inv_d
+    }
+
     /// x = M⁻¹ b: forward substitution with L, the pivots, back substitution with Lᵀ.
     pub fn solve(&self, b: &SVector<T, N>) -> SVector<T, N> {
         self.solve_matrix(b)
@@ -164,5 +186,17 @@ mod tests {
         let mut lower = m;
         lower[(0, 2)] = 99.0;
         assert_eq!(Ldlt::new(&lower).unwrap().inverse(), inv);
+        // The parts: L D Lᵀ = M, and a factorisation rebuilt from them solves alike.
+        let l = nalgebra::Matrix3::from_fn(|i, j| match i.cmp(&j) {
+            core::cmp::Ordering::Greater => f.factor()[(i, j)],
+            core::cmp::Ordering::Equal => 1.0,
+            core::cmp::Ordering::Less => 0.0,
+        });
+        let d = nalgebra::Matrix3::from_diagonal(&f.inv_pivots().map(|x| 1.0 / x));
+        assert!((l * d * l.transpose() - m).norm() < 1e-14);
+        let mut upper_junk = *f.factor();
+        upper_junk[(0, 1)] = 7.0;
+        let g = Ldlt::from_factors(upper_junk, *f.inv_pivots());
+        assert_eq!(g.solve_matrix(&b), f.solve_matrix(&b));
     }
 }

@@ -197,7 +197,8 @@ macro_rules! derivative_tests {
             }
 
             /// q̈ and ∂q̈/∂(q, q̇, τ) against dual numbers through the generic forward
-            /// dynamics; M ∂q̈/∂τ = 1.
+            /// dynamics; M ∂q̈/∂τ = 1; `forward_dynamics_factored`'s q̈ is
+            /// `forward_dynamics`'s and its factors solve against M.
             #[test]
             fn forward_dynamics_derivatives() {
                 on_a_big_stack(forward_dynamics_derivatives_body);
@@ -209,7 +210,7 @@ macro_rules! derivative_tests {
                 let a = <R as Dynamics<N, K>>::coefficients(&p);
                 let ad: SVector<Dual<1>, K> = a.map(Dual::constant);
                 let mut rng = Rng(64);
-                let (mut dual, mut identity) = (0.0f64, 0.0f64);
+                let (mut dual, mut identity, mut factored) = (0.0f64, 0.0f64, 0.0f64);
                 for _ in 0..20 {
                     let (q, qd, qdd0) = random_state::<N>(&model, &mut rng, $stroke);
                     let tau = R::inverse_dynamics(&q, &qd, &qdd0, &a);
@@ -229,9 +230,19 @@ macro_rules! derivative_tests {
                         .max(rel(&fd.qdd, &value));
                     let m = R::mass_matrix(&q, &a);
                     identity = identity.max(rel(&(m * fd.dqdd_dtau), &SMatrix::identity()));
+                    // forward_dynamics_factored: the same q̈, and factors of M (L D Lᵀ
+                    // solves M x = b).
+                    let (qdd, f) = R::forward_dynamics_factored(&q, &qd, &tau, &a).expect("M > 0");
+                    let b = SMatrix::<f64, N, 2>::from_columns(&[tau, qd]);
+                    factored = factored
+                        .max(rel(&qdd, &value))
+                        .max(rel(&(m * f.solve_matrix(&b)), &b));
                 }
-                eprintln!("{}: dual {dual:e}, M M⁻¹ {identity:e}", stringify!($module));
-                assert!(dual < 1e-10 && identity < EXACT);
+                eprintln!(
+                    "{}: dual {dual:e}, M M⁻¹ {identity:e}, factored {factored:e}",
+                    stringify!($module)
+                );
+                assert!(dual < 1e-10 && identity < EXACT && factored < EXACT);
             }
         }
     };
@@ -274,7 +285,9 @@ fn forward_derivatives_report_an_indefinite_mass_matrix() {
     let q = SVector::<f64, 3>::new(0.1, 0.5, -0.3);
     let e = Twisted::forward_dynamics_derivatives(&q, &q, &q, &a).unwrap_err();
     let plain = Twisted::forward_dynamics(&q, &q, &q, &a).unwrap_err();
+    let factored = Twisted::forward_dynamics_factored(&q, &q, &q, &a).unwrap_err();
     assert_eq!(e.index, plain.index);
+    assert_eq!(factored.index, plain.index);
     assert!(e.pivot.is_nan() && plain.pivot.is_nan(), "{e:?} {plain:?}");
 }
 derivative_tests!(

@@ -110,7 +110,9 @@ pub fn exercise() -> f64 {
             .sum()
         + Planar2R::gravity_derivative(&q, &a).sum()
         + Planar2R::forward_dynamics_derivatives(&q, &qd, &tau, &a)
-            .map_or(-1.0, |f| f.dqdd_dq.sum());
+            .map_or(-1.0, |f| f.dqdd_dq.sum())
+        + Planar2R::forward_dynamics_factored(&q, &qd, &tau, &a)
+            .map_or(-1.0, |(qdd, f)| qdd.sum() + f.inverse().sum());
     let p3 = Features3Params::from_values([0.5; Features3::PARAMETER_NAMES.len()]);
     generic as f64
         + through_trait::<Planar2R, 2, { Planar2R::K }>(&p2)

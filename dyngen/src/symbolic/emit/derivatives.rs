@@ -1,14 +1,15 @@
 //! The derivative functions of a model with `derivatives: true`: ∂τ/∂q and ∂τ/∂q̇
-//! (with τ, or without), ∂g/∂q, and the forward dynamics' q̈ with ∂q̈/∂(q, q̇, τ), and
-//! their `impl dyngen::Derivatives<N, K>`.
+//! (with τ, or without), ∂g/∂q, the forward dynamics' q̈ with M's factors and with
+//! ∂q̈/∂(q, q̇, τ), and their `impl dyngen::Derivatives<N, K>`.
 
 use super::super::optimize::Program;
 use super::super::{Derivation, DerivativePrograms, PolyData, Term};
 use super::body::{matrix, var_ident, vector, Body};
 use super::dispatch::Ty;
 use super::program::program_body;
+use super::solve::{ldlt_factor, ldlt_inverse, ldlt_substitute};
 use super::Names;
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 use std::collections::BTreeSet;
 
@@ -67,19 +68,31 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
         &gravity_body(d, pr),
         &[],
     ));
+    let factored =
+        quote!(::core::result::Result<(#vn, ::dyngen::Ldlt<T, #n>), ::dyngen::NotPositiveDefinite>);
+    out.extend(f(
+        "forward_dynamics_factored",
+        "q̈ as `forward_dynamics` computes it, with M's LDLᵀ factorisation \
+         (`dyngen::Ldlt`: `solve`, `solve_matrix`, `inverse`) for further solves against \
+         the same M; an error when M is not positive definite for these numbers.",
+        &[q, qd, ("tau", &vn), a],
+        &factored,
+        &factored_body(d, model),
+        if d.programs.forward.is_none() {
+            &["inverse_dynamics", "mass_matrix"]
+        } else {
+            &[]
+        },
+    ));
     out.extend(f(
         "forward_dynamics_derivatives",
         "q̈ = M⁻¹ (τ − C q̇ − g − friction) with ∂q̈/∂q = −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇ \
-         (at that q̈) and ∂q̈/∂τ = M⁻¹, M factored once (LDLᵀ); an error when M is not \
-         positive definite for these numbers.",
+         (at that q̈) and ∂q̈/∂τ = M⁻¹, M factored once (an unrolled LDLᵀ); an error when M \
+         is not positive definite for these numbers.",
         &[q, qd, ("tau", &vn), a],
         &fwd,
-        &forward_body(model, n),
-        &[
-            "mass_matrix",
-            "nonlinear_effects",
-            "inverse_dynamics_derivatives",
-        ],
+        &forward_body(n, model),
+        &[],
     ));
     out
 }
@@ -173,16 +186,133 @@ fn gravity_body(d: &Derivation, pr: &DerivativePrograms) -> TokenStream {
     program_body(d, &pr.gravity, &["q", "a"], |o, _| matrix(n, o))
 }
 
-/// q̈ by an LDLᵀ solve against M, the bias C q̇ + g + friction, then the derivatives at
-/// that q̈ through the same factorisation.
-fn forward_body(model: &Ident, n: usize) -> TokenStream {
-    quote! {
-        let m = ::dyngen::Ldlt::new(&#model::__mass_matrix(cpu, q, a))?;
-        let bias = #model::__nonlinear_effects(cpu, q, qd, a) + #model::friction(qd, a);
-        let qdd: ::dyngen::nalgebra::SVector<T, #n> = m.solve(&(tau - bias));
-        let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, &qdd, a);
-        Ok(::dyngen::ForwardDerivatives::from_inverse(&m, qdd, &dq, &dqd))
+/// `forward_dynamics_factored`: q̈ by the unrolled LDLᵀ of M against τ − (C q̇ + g +
+/// friction), M and C q̇ + g from `forward_dynamics`'s one program where there is one,
+/// with the factors as a `dyngen::Ldlt`.
+fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
+    let n = d.n();
+    let rhs: Vec<TokenStream> = (0..n)
+        .map(|i| {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(rhs[#i])
+        })
+        .collect();
+    // L (zero on and above the diagonal) and the reciprocal pivots.
+    let l: Vec<TokenStream> = (0..n * n)
+        .map(|e| {
+            let (i, j) = (e / n, e % n);
+            if i > j {
+                let v = quote::format_ident!("ldlt_l{}_{}", i, j);
+                quote!(#v)
+            } else {
+                quote!(T::zero())
+            }
+        })
+        .collect();
+    let inv: Vec<TokenStream> = (0..n)
+        .map(|j| {
+            let v = quote::format_ident!("ldlt_inv{}", j);
+            quote!(#v)
+        })
+        .collect();
+    let (l, inv) = (matrix(n, &l), vector(&inv));
+    let solve = |m: &[TokenStream]| -> TokenStream {
+        let factor = ldlt_factor(n, m);
+        let (subst, xs) = ldlt_substitute(n, &rhs);
+        let qdd = vector(&xs);
+        quote! {
+            #factor
+            #subst
+            Ok((#qdd, ::dyngen::Ldlt::from_factors(#l, #inv)))
+        }
+    };
+    match &d.programs.forward {
+        Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
+            let h = vector(&o[n * n..]);
+            let solve = solve(&o[..n * n]);
+            quote! {
+                let rhs = tau - (#h + #model::friction(qd, a));
+                #solve
+            }
+        }),
+        None => {
+            let m: Vec<TokenStream> = (0..n * n)
+                .map(|k| {
+                    let (i, j) = (
+                        Literal::usize_unsuffixed(k / n),
+                        Literal::usize_unsuffixed(k % n),
+                    );
+                    quote!(m[(#i, #j)])
+                })
+                .collect();
+            let solve = solve(&m);
+            quote! {
+                let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
+                let rhs = tau - #model::__inverse_dynamics(cpu, q, qd, &zero, a);
+                let m = #model::__mass_matrix(cpu, q, a);
+                #solve
+            }
+        }
     }
+}
+
+/// q̈ and M's factors from `forward_dynamics_factored`, then ∂τ/∂(q, q̇) at that q̈, and
+/// M⁻¹ from the factors (unrolled, N³/3 multiply–adds), ∂q̈/∂x = −M⁻¹ ∂τ/∂x (N³ each).
+/// Both are calls of the public (dispatched) functions: each has its own AVX2 and FMA
+/// copy, and in an unoptimised build, where every intermediate has a stack slot, the
+/// first one's frame is gone before the large one of the second is pushed.
+fn forward_body(n: usize, model: &Ident) -> TokenStream {
+    let mut back = TokenStream::new();
+    for i in 0..n {
+        for j in 0..i {
+            let v = quote::format_ident!("ldlt_l{}_{}", i, j);
+            let (li, lj) = (Literal::usize_unsuffixed(i), Literal::usize_unsuffixed(j));
+            back.extend(quote!(let #v = factors[(#li, #lj)];));
+        }
+    }
+    for j in 0..n {
+        let v = quote::format_ident!("ldlt_inv{}", j);
+        let lj = Literal::usize_unsuffixed(j);
+        back.extend(quote!(let #v = pivots[#lj];));
+    }
+    let (inverse, minv) = ldlt_inverse(n);
+    let (dqdd_dq, dqdd_dqd) = (minus_product(n, "dq"), minus_product(n, "dqd"));
+    quote! {
+        let (qdd, m) = #model::forward_dynamics_factored(q, qd, tau, a)?;
+        let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, &qdd, a);
+        let (factors, pivots) = (m.factor(), m.inv_pivots());
+        #back
+        #inverse
+        Ok(::dyngen::ForwardDerivatives {
+            qdd,
+            dqdd_dq: #dqdd_dq,
+            dqdd_dqd: #dqdd_dqd,
+            dqdd_dtau: #minv,
+        })
+    }
+}
+
+/// −M⁻¹ X for the matrix named `x`, unrolled from [`ldlt_inverse`]'s `minv{i}_{j}`
+/// (i ≤ j; M⁻¹ is symmetric): entry (i, j) = −Σ_k (M⁻¹)_ik X_kj, N³ fused multiply–adds
+/// in straight-line code, where nalgebra's generic product loops.
+fn minus_product(n: usize, x: &str) -> TokenStream {
+    let x = quote::format_ident!("{}", x);
+    let minv = |i: usize, k: usize| quote::format_ident!("minv{}_{}", i.min(k), i.max(k));
+    let entries: Vec<TokenStream> = (0..n * n)
+        .map(|e| {
+            let (i, j) = (e / n, e % n);
+            let at = |k: usize| {
+                let (k, j) = (Literal::usize_unsuffixed(k), Literal::usize_unsuffixed(j));
+                quote!(#x[(#k, #j)])
+            };
+            let (m0, x0) = (minv(i, 0), at(0));
+            (1..n).fold(quote!(-(#m0 * #x0)), |acc, k| {
+                let (mk, xk) = (minv(i, k), at(k));
+                quote!(cpu.neg_mul_add(#mk, #xk, #acc))
+            })
+        })
+        .collect();
+    matrix(n, &entries)
 }
 
 /// `impl dyngen::Derivatives<N, K>`, where the model has the derivative functions.
