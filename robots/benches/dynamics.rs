@@ -2,7 +2,8 @@
 //! `coriolis_matrix`, `coriolis_vector`, `gravity`, `inverse_dynamics`, and also
 //! `regressor` and `forward_dynamics`), next to the numeric reference
 //! (`dyngen::numeric`, textbook RNEA/CRBA) in the same run where it has one, for every
-//! robot in `robots`. Prints a Markdown table.
+//! robot in `robots` and the constant-angle arms of `tests/tests/constant_angles.rs`;
+//! and the derivative functions against dual numbers. Prints a Markdown table.
 //!
 //! ```sh
 //! cargo bench -p robots --bench dynamics                  # full run (~70 s)
@@ -57,6 +58,42 @@ mod dual;
 /// Number of pre-generated states each function cycles through (a power of two).
 const RING: usize = 64;
 
+// The arms with constant angles that are not multiples of 90° of
+// `tests/tests/constant_angles.rs` (`robots` cannot depend on the tests' crate).
+#[path = "../../tests/src/constant_angle_arms.rs"]
+mod constant_angle_arms;
+use constant_angle_arms::{
+    Mod4, Mod4Params, Odd5, Odd5Inertia, Odd5InertiaParams, Odd5Params, Odd5Right, Odd5RightParams,
+    Seven, SevenParams,
+};
+
+/// Illustrative inertial values by parameter name, for the arms above whose inertia is
+/// symbolic: 1.5 kg links, centres of mass a few cm off the joint, inertia tensors
+/// positive definite and within the triangle inequality, g₀ = 9.81 m/s².
+fn plausible(names: &[&str]) -> Vec<f64> {
+    names
+        .iter()
+        .map(|name| {
+            if *name == "g0" {
+                return 9.81;
+            }
+            match name.trim_end_matches(|c: char| c.is_ascii_digit()) {
+                "m" => 1.5,
+                "cx" => 0.04,
+                "cy" => -0.03,
+                "cz" => 0.05,
+                "Ixx" => 0.02,
+                "Iyy" => 0.018,
+                "Izz" => 0.012,
+                "Ixy" => 0.001,
+                "Ixz" => -0.0008,
+                "Iyz" => 0.0005,
+                other => panic!("no illustrative value for `{other}`"),
+            }
+        })
+        .collect()
+}
+
 /// The ring's seed; `examples/pinocchio_states.rs` uses the same.
 const SEED: u64 = 0x5EED_BE9C;
 
@@ -82,6 +119,18 @@ fn main() {
     bench.robot::<Ur5Urdf, 6, { Ur5Urdf::K }>(&Ur5UrdfParams::default(), (0.0, 0.0));
     bench.robot::<PandaUrdf, 7, { PandaUrdf::K }>(&PandaUrdfParams::default(), (0.0, 0.0));
     bench.robot::<Z1, 6, { Z1::K }>(&Z1Params::default(), (0.0, 0.0));
+    // Constant angles that are not multiples of 90° (and Odd5 at right angles).
+    bench.robot::<Odd5, 5, { Odd5::K }>(&Odd5Params::default(), (0.0, 0.5));
+    bench.robot::<Odd5Right, 5, { Odd5Right::K }>(&Odd5RightParams::default(), (0.0, 0.5));
+    let odd5_inertia = plausible(&Odd5Inertia::PARAMETER_NAMES).try_into();
+    bench.robot::<Odd5Inertia, 5, { Odd5Inertia::K }>(
+        &Odd5InertiaParams::from_values(odd5_inertia.expect("length")),
+        (0.0, 0.5),
+    );
+    let mod4 = plausible(&Mod4::PARAMETER_NAMES).try_into();
+    bench
+        .robot::<Mod4, 4, { Mod4::K }>(&Mod4Params::from_values(mod4.expect("length")), (0.0, 0.5));
+    bench.robot::<Seven, 7, { Seven::K }>(&SevenParams::default(), (0.0, 0.0));
 
     // The derivative functions (every robot here has `derivatives: true`), against
     // the generated generic functions on dual numbers, one direction per call.

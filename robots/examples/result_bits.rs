@@ -11,6 +11,20 @@
 use dyngen::nalgebra::SVector;
 use dyngen::Dynamics;
 
+/// The functions `hash` covers.
+const HASHED: [&str; 10] = [
+    "inverse_dynamics",
+    "mass_matrix",
+    "coriolis_matrix",
+    "coriolis_vector",
+    "gravity",
+    "nonlinear_effects",
+    "regressor",
+    "kinetic_energy",
+    "potential_energy",
+    "forward_dynamics",
+];
+
 /// FNV-1a over the results' bits: (the functions in `copies`, the others).
 fn hash<R: Dynamics<N, K>, const N: usize, const K: usize>(
     p: &R::Params,
@@ -67,7 +81,9 @@ macro_rules! show {
     ($robot:ident, $n:literal, $k:literal, $params:expr) => {{
         let copies = &robots::$robot::CPU_DISPATCHED;
         let (c, r) = hash::<robots::$robot, $n, $k>(&$params, copies);
-        let c = if copies.is_empty() {
+        // Copies among the hashed functions (a derivative function may have one where
+        // none of these has).
+        let c = if !HASHED.iter().any(|f| copies.contains(f)) {
             "none".to_string()
         } else {
             format!("{c:016x}")

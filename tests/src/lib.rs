@@ -1,6 +1,7 @@
 //! Shared checks for the integration tests: every generated model against the
 //! numeric reference (`dyngen::numeric`) and against physical properties.
 
+pub mod constant_angle_arms;
 pub mod dual;
 pub mod interval;
 

@@ -183,9 +183,11 @@ macro_rules! robot_tests {
                         }
                     }
                 }
+                // Copies among the functions compared here (a derivative function may
+                // have one where none of these has).
                 let fused = dyngen::cpu::AvxFma::detect().is_some()
                     && cfg!(all(target_arch = "x86_64", not(target_feature = "fma")))
-                    && !R::CPU_DISPATCHED.is_empty();
+                    && NAMES.iter().any(|n| R::CPU_DISPATCHED.contains(n));
                 eprintln!(
                     "{}: copies for {:?}; worst {worst:e}, {differ} values differ in bits, fused path: {fused}",
                     stringify!($module),

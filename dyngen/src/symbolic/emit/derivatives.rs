@@ -7,7 +7,7 @@ use super::super::{Derivation, DerivativePrograms, PolyData, Term};
 use super::body::{matrix, var_ident, vector, Body};
 use super::dispatch::Ty;
 use super::program::program_body;
-use super::solve::{ldlt_factor, ldlt_inverse, ldlt_substitute};
+use super::solve::{ldlt_factor, ldlt_inverse, ldlt_substitute, mass_pattern, Pattern};
 use super::Names;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
@@ -57,7 +57,8 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
             let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, qdd, a);
             (dq, dqd)
         },
-        &[],
+        // Its results are that function's: it has a copy where that one has.
+        &["inverse_dynamics_with_derivatives"],
     ));
     out.extend(f(
         "gravity_derivative",
@@ -91,8 +92,11 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
          is not positive definite for these numbers.",
         &[q, qd, ("tau", &vn), a],
         &fwd,
-        &forward_body(n, model),
-        &[],
+        &forward_body(d, model),
+        &[
+            "forward_dynamics_factored",
+            "inverse_dynamics_with_derivatives",
+        ],
     ));
     out
 }
@@ -197,11 +201,13 @@ fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
             quote!(rhs[#i])
         })
         .collect();
-    // L (zero on and above the diagonal) and the reciprocal pivots.
+    let pattern = mass_pattern(d);
+    // L (zero on and above the diagonal and where M's zeros make it so) and the
+    // reciprocal pivots.
     let l: Vec<TokenStream> = (0..n * n)
         .map(|e| {
             let (i, j) = (e / n, e % n);
-            if i > j {
+            if i > j && pattern.l(i, j) {
                 let v = quote::format_ident!("ldlt_l{}_{}", i, j);
                 quote!(#v)
             } else {
@@ -217,8 +223,8 @@ fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
         .collect();
     let (l, inv) = (matrix(n, &l), vector(&inv));
     let solve = |m: &[TokenStream]| -> TokenStream {
-        let factor = ldlt_factor(n, m);
-        let (subst, xs) = ldlt_substitute(n, &rhs);
+        let factor = ldlt_factor(&pattern, m);
+        let (subst, xs) = ldlt_substitute(&pattern, &rhs);
         let qdd = vector(&xs);
         quote! {
             #factor
@@ -261,10 +267,11 @@ fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
 /// Both are calls of the public (dispatched) functions: each has its own AVX2 and FMA
 /// copy, and in an unoptimised build, where every intermediate has a stack slot, the
 /// first one's frame is gone before the large one of the second is pushed.
-fn forward_body(n: usize, model: &Ident) -> TokenStream {
+fn forward_body(d: &Derivation, model: &Ident) -> TokenStream {
+    let (n, pattern) = (d.n(), mass_pattern(d));
     let mut back = TokenStream::new();
     for i in 0..n {
-        for j in 0..i {
+        for j in (0..i).filter(|&j| pattern.l(i, j)) {
             let v = quote::format_ident!("ldlt_l{}_{}", i, j);
             let (li, lj) = (Literal::usize_unsuffixed(i), Literal::usize_unsuffixed(j));
             back.extend(quote!(let #v = factors[(#li, #lj)];));
@@ -275,8 +282,11 @@ fn forward_body(n: usize, model: &Ident) -> TokenStream {
         let lj = Literal::usize_unsuffixed(j);
         back.extend(quote!(let #v = pivots[#lj];));
     }
-    let (inverse, minv) = ldlt_inverse(n);
-    let (dqdd_dq, dqdd_dqd) = (minus_product(n, "dq"), minus_product(n, "dqd"));
+    let (inverse, minv) = ldlt_inverse(&pattern);
+    let (dqdd_dq, dqdd_dqd) = (
+        minus_product(&pattern, n, "dq"),
+        minus_product(&pattern, n, "dqd"),
+    );
     quote! {
         let (qdd, m) = #model::forward_dynamics_factored(q, qd, tau, a)?;
         let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, &qdd, a);
@@ -293,9 +303,10 @@ fn forward_body(n: usize, model: &Ident) -> TokenStream {
 }
 
 /// −M⁻¹ X for the matrix named `x`, unrolled from [`ldlt_inverse`]'s `minv{i}_{j}`
-/// (i ≤ j; M⁻¹ is symmetric): entry (i, j) = −Σ_k (M⁻¹)_ik X_kj, N³ fused multiply–adds
-/// in straight-line code, where nalgebra's generic product loops.
-fn minus_product(n: usize, x: &str) -> TokenStream {
+/// (i ≤ j; M⁻¹ is symmetric): entry (i, j) = −Σ_k (M⁻¹)_ik X_kj over the (M⁻¹)_ik that
+/// can be nonzero, N³ fused multiply–adds at most in straight-line code, where
+/// nalgebra's generic product loops.
+fn minus_product(p: &Pattern, n: usize, x: &str) -> TokenStream {
     let x = quote::format_ident!("{}", x);
     let minv = |i: usize, k: usize| quote::format_ident!("minv{}_{}", i.min(k), i.max(k));
     let entries: Vec<TokenStream> = (0..n * n)
@@ -305,8 +316,10 @@ fn minus_product(n: usize, x: &str) -> TokenStream {
                 let (k, j) = (Literal::usize_unsuffixed(k), Literal::usize_unsuffixed(j));
                 quote!(#x[(#k, #j)])
             };
-            let (m0, x0) = (minv(i, 0), at(0));
-            (1..n).fold(quote!(-(#m0 * #x0)), |acc, k| {
+            // The terms where (M⁻¹)_ik can be nonzero (every diagonal one can).
+            let ks: Vec<usize> = (0..n).filter(|&k| p.inv(i, k)).collect();
+            let (m0, x0) = (minv(i, ks[0]), at(ks[0]));
+            ks[1..].iter().fold(quote!(-(#m0 * #x0)), |acc, &k| {
                 let (mk, xk) = (minv(i, k), at(k));
                 quote!(cpu.neg_mul_add(#mk, #xk, #acc))
             })

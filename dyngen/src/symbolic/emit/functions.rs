@@ -11,7 +11,7 @@ use super::body::{
 use super::dispatch::{dispatched, Ty};
 use super::formulas::Formulas;
 use super::program::program_body;
-use super::solve::ldlt_solve;
+use super::solve::{ldlt_solve, mass_pattern};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
@@ -58,8 +58,9 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
     let mnk = quote!(::dyngen::nalgebra::SMatrix<T, #n, #k>);
     let fwd = quote!(::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite>);
     let mut with_copy: Vec<String> = Vec::new();
-    // `calls`: the other generated functions the body runs (with its `cpu`); it gets a
-    // copy where one of them has one.
+    // `calls`: the other generated functions the body runs (with its `cpu`, or through
+    // their public, dispatched entry); it gets a copy where one of them has one, so
+    // `CPU_DISPATCHED` names every function whose results come from a copy.
     let mut f = |name: &str,
                  doc: &str,
                  args: &[(&str, Ty)],
@@ -393,7 +394,7 @@ fn forward_body(d: &Derivation, model: &Ident) -> TokenStream {
     match &d.programs.forward {
         Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
             let h = vector(&o[n * n..]);
-            let solve = ldlt_solve(n, &o[..n * n], &rhs);
+            let solve = ldlt_solve(&mass_pattern(d), &o[..n * n], &rhs);
             quote! {
                 let rhs = tau - (#h + #model::friction(qd, a));
                 #solve
@@ -407,7 +408,7 @@ fn forward_body(d: &Derivation, model: &Ident) -> TokenStream {
                     quote!(m[(#i, #j)])
                 })
                 .collect();
-            let solve = ldlt_solve(n, &m, &rhs);
+            let solve = ldlt_solve(&mass_pattern(d), &m, &rhs);
             quote! {
                 let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
                 let rhs = tau - #model::__inverse_dynamics(cpu, q, qd, &zero, a);
