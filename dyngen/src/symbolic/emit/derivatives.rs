@@ -7,7 +7,9 @@ use super::super::{Derivation, DerivativePrograms, PolyData, Term};
 use super::body::{matrix, var_ident, vector, Body};
 use super::dispatch::Ty;
 use super::program::program_body;
-use super::solve::{ldlt_factor, ldlt_inverse, ldlt_substitute, mass_pattern, Pattern};
+use super::solve::{
+    forward_inputs, ldlt_factor, ldlt_inverse, ldlt_substitute, mass_pattern, Pattern,
+};
 use super::Names;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
@@ -195,12 +197,6 @@ fn gravity_body(d: &Derivation, pr: &DerivativePrograms) -> TokenStream {
 /// with the factors as a `dyngen::Ldlt`.
 fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
     let n = d.n();
-    let rhs: Vec<TokenStream> = (0..n)
-        .map(|i| {
-            let i = Literal::usize_unsuffixed(i);
-            quote!(rhs[#i])
-        })
-        .collect();
     let pattern = mass_pattern(d);
     // L (zero on and above the diagonal and where M's zeros make it so) and the
     // reciprocal pivots.
@@ -222,44 +218,16 @@ fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
         })
         .collect();
     let (l, inv) = (matrix(n, &l), vector(&inv));
-    let solve = |m: &[TokenStream]| -> TokenStream {
+    forward_inputs(d, model, |m, rhs| {
         let factor = ldlt_factor(&pattern, m);
-        let (subst, xs) = ldlt_substitute(&pattern, &rhs);
+        let (subst, xs) = ldlt_substitute(&pattern, rhs);
         let qdd = vector(&xs);
         quote! {
             #factor
             #subst
             Ok((#qdd, ::dyngen::Ldlt::from_factors(#l, #inv)))
         }
-    };
-    match &d.programs.forward {
-        Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
-            let h = vector(&o[n * n..]);
-            let solve = solve(&o[..n * n]);
-            quote! {
-                let rhs = tau - (#h + #model::friction(qd, a));
-                #solve
-            }
-        }),
-        None => {
-            let m: Vec<TokenStream> = (0..n * n)
-                .map(|k| {
-                    let (i, j) = (
-                        Literal::usize_unsuffixed(k / n),
-                        Literal::usize_unsuffixed(k % n),
-                    );
-                    quote!(m[(#i, #j)])
-                })
-                .collect();
-            let solve = solve(&m);
-            quote! {
-                let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
-                let rhs = tau - #model::__inverse_dynamics(cpu, q, qd, &zero, a);
-                let m = #model::__mass_matrix(cpu, q, a);
-                #solve
-            }
-        }
-    }
+    })
 }
 
 /// q̈ and M's factors from `forward_dynamics_factored`, then ∂τ/∂(q, q̇) at that q̈, and

@@ -11,8 +11,8 @@ use super::body::{
 use super::dispatch::{dispatched, Ty};
 use super::formulas::Formulas;
 use super::program::program_body;
-use super::solve::{ldlt_solve, mass_pattern};
-use proc_macro2::{Ident, Literal, TokenStream};
+use super::solve::{forward_inputs, ldlt_solve, mass_pattern};
+use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
 
@@ -384,39 +384,8 @@ fn friction_and_energies(d: &Derivation) -> (TokenStream, TokenStream, TokenStre
 /// Forward dynamics: M and C q̇ + g from one program where that is smaller, else from
 /// the two functions; then the unrolled LDLᵀ solve of M q̈ = τ − bias.
 fn forward_body(d: &Derivation, model: &Ident) -> TokenStream {
-    let n = d.n();
-    let rhs: Vec<TokenStream> = (0..n)
-        .map(|i| {
-            let i = Literal::usize_unsuffixed(i);
-            quote!(rhs[#i])
-        })
-        .collect();
-    match &d.programs.forward {
-        Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
-            let h = vector(&o[n * n..]);
-            let solve = ldlt_solve(&mass_pattern(d), &o[..n * n], &rhs);
-            quote! {
-                let rhs = tau - (#h + #model::friction(qd, a));
-                #solve
-            }
-        }),
-        None => {
-            let m: Vec<TokenStream> = (0..n * n)
-                .map(|k| {
-                    let (i, j) = (k / n, k % n);
-                    let (i, j) = (Literal::usize_unsuffixed(i), Literal::usize_unsuffixed(j));
-                    quote!(m[(#i, #j)])
-                })
-                .collect();
-            let solve = ldlt_solve(&mass_pattern(d), &m, &rhs);
-            quote! {
-                let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
-                let rhs = tau - #model::__inverse_dynamics(cpu, q, qd, &zero, a);
-                let m = #model::__mass_matrix(cpu, q, a);
-                #solve
-            }
-        }
-    }
+    let pattern = mass_pattern(d);
+    forward_inputs(d, model, |m, rhs| ldlt_solve(&pattern, m, rhs))
 }
 
 /// Y from the outputs `o` of the Newton–Euler regressor program (Y without friction,

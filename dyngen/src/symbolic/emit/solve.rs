@@ -6,6 +6,7 @@
 use super::super::optimize::{Program, Slot};
 use super::super::Derivation;
 use super::body::{matrix, vector};
+use super::program::program_body;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -35,6 +36,51 @@ fn written(prog: &Program) -> Vec<bool> {
         }
     }
     w
+}
+
+/// A forward-dynamics body: M (row-major) and `rhs` = τ − (C q̇ + g + friction), from
+/// `forward_dynamics`'s one program where there is one, else from `mass_matrix` and
+/// `inverse_dynamics` at q̈ = 0; then `tail(m, rhs)` with their entries' tokens.
+pub(super) fn forward_inputs(
+    d: &Derivation,
+    model: &Ident,
+    tail: impl Fn(&[TokenStream], &[TokenStream]) -> TokenStream,
+) -> TokenStream {
+    let n = d.n();
+    let rhs: Vec<TokenStream> = (0..n)
+        .map(|i| {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(rhs[#i])
+        })
+        .collect();
+    match &d.programs.forward {
+        Some(prog) => program_body(d, prog, &["q", "qd", "a"], |o, _| {
+            let h = vector(&o[n * n..]);
+            let rest = tail(&o[..n * n], &rhs);
+            quote! {
+                let rhs = tau - (#h + #model::friction(qd, a));
+                #rest
+            }
+        }),
+        None => {
+            let m: Vec<TokenStream> = (0..n * n)
+                .map(|k| {
+                    let (i, j) = (
+                        Literal::usize_unsuffixed(k / n),
+                        Literal::usize_unsuffixed(k % n),
+                    );
+                    quote!(m[(#i, #j)])
+                })
+                .collect();
+            let rest = tail(&m, &rhs);
+            quote! {
+                let zero = ::dyngen::nalgebra::SVector::<T, #n>::zeros();
+                let rhs = tau - #model::__inverse_dynamics(cpu, q, qd, &zero, a);
+                let m = #model::__mass_matrix(cpu, q, a);
+                #rest
+            }
+        }
+    }
 }
 
 /// The pattern of M as the forward solve gets it: from `forward_dynamics`'s program
