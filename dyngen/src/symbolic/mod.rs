@@ -668,8 +668,8 @@ fn emitted_programs(
     })
 }
 
-/// ∂τ/∂(q, q̇) with τ, and ∂g/∂q: by forward differentiation of the Newton–Euler
-/// programs' graphs, or where that form does not apply (parameters inside sines and
+/// ∂τ/∂(q, q̇) with τ, and ∂g/∂q: by differentiation of the Newton–Euler programs'
+/// graphs ([`newton_euler::derivatives_program`]), or where that form does not apply (parameters inside sines and
 /// cosines) from the expanded entries, differentiated and optimised.
 fn derivative_programs(
     setup: &setup::Setup,

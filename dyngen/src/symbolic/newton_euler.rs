@@ -407,6 +407,60 @@ impl Graph {
         memo.insert(root, d);
         d
     }
+
+    /// ∂root/∂x_v for every variable v in root's cone, by reverse differentiation
+    /// (adjoints w̄, from the root down in decreasing id order, which is a reverse
+    /// topological order: a node is interned after its operands): one sweep gives the
+    /// whole gradient, where forward differentiation takes one sweep per variable.
+    fn gradient(&mut self, root: Id) -> HashMap<usize, Id> {
+        let mut adjoint: HashMap<Id, Id> = HashMap::default();
+        adjoint.insert(root, ONE);
+        let mut pending: std::collections::BinaryHeap<Id> = [root].into();
+        let mut grad = HashMap::default();
+        while let Some(id) = pending.pop() {
+            while pending.peek() == Some(&id) {
+                pending.pop();
+            }
+            let w = adjoint[&id];
+            if w == ZERO {
+                continue;
+            }
+            let mut give = |g: &mut Graph, to: Id, by: Id| {
+                let sum = match adjoint.get(&to) {
+                    Some(&old) => g.add(old, by),
+                    None => by,
+                };
+                adjoint.insert(to, sum);
+                pending.push(to);
+            };
+            match self.nodes[id.0 as usize].clone() {
+                Node::Const(_) => {}
+                Node::Var(v) => {
+                    grad.insert(v, w);
+                }
+                Node::Add(a, b) => {
+                    give(self, a, w);
+                    give(self, b, w);
+                }
+                Node::Sub(a, b) => {
+                    give(self, a, w);
+                    let m = self.neg(w);
+                    give(self, b, m);
+                }
+                Node::Neg(a) => {
+                    let m = self.neg(w);
+                    give(self, a, m);
+                }
+                Node::Mul(a, b) => {
+                    let wb = self.mul(w, b);
+                    give(self, a, wb);
+                    let wa = self.mul(w, a);
+                    give(self, b, wa);
+                }
+            }
+        }
+        grad
+    }
 }
 
 /// Exponents of the parameter ("tail") variables.
@@ -784,6 +838,18 @@ fn smallest(
     latency: bool,
     build: impl Fn(&mut Ne) -> Vec<Id>,
 ) -> Option<Program> {
+    let best = smallest_form(setup, coefficients, a_start, latency, build)?;
+    Some(lower(&best.g, &best.outs, Some(setup.layout.n), &[]).fold_negations())
+}
+
+/// The smallest variant of [`smallest`], before its emission order is chosen.
+fn smallest_form(
+    setup: &Setup,
+    coefficients: &[Poly],
+    a_start: usize,
+    latency: bool,
+    build: impl Fn(&mut Ne) -> Vec<Id>,
+) -> Option<Form> {
     let l = &setup.layout;
     if !l.trig_pairs.is_empty() {
         return None;
@@ -814,8 +880,7 @@ fn smallest(
             best = Some(form);
         }
     }
-    let best = best?;
-    Some(lower(&best.g, &best.outs, Some(l.n)).fold_negations())
+    best
 }
 
 /// τ_1 … τ_N from the forward pass's links, under the functional `ne` holds.
@@ -921,9 +986,11 @@ fn q_direction(ne: &mut Ne, j: usize) -> Vec<(usize, Id)> {
 }
 
 /// ∂τ/∂q and ∂τ/∂q̇ (N² outputs each, row-major: entry (i, j) is ∂τ_i/∂x_j), then τ
-/// (N outputs), all without friction, by forward differentiation of the Newton–Euler
-/// τ's graph along each q_j and q̇_j: the derivatives share the forward pass's nodes
-/// with τ and with each other. `None` as for [`program`].
+/// (N outputs), all without friction, by differentiation of the Newton–Euler τ's
+/// graph, forward (along each q_j and q̇_j) or reverse (the gradient of each τ_i,
+/// with ∂τ_i/∂q_j = c_j ∂τ_i/∂s_j − s_j ∂τ_i/∂c_j for a revolute joint), whichever
+/// program is smaller: the derivatives share the forward pass's nodes with τ and
+/// with each other. `None` as for [`program`].
 pub fn derivatives_program(
     setup: &Setup,
     coefficients: &[Poly],
@@ -935,23 +1002,88 @@ pub fn derivatives_program(
         acceleration: true,
         gravity: true,
     };
-    smallest(setup, coefficients, a_start, true, |ne| {
+    // Forward differentiation takes 2N sweeps (one per q_j and q̇_j), each over the
+    // part of the forward pass the joint moves and the whole backward pass; reverse
+    // differentiation takes N (one per τ_i, giving its row of both matrices), each
+    // over the backward pass from link i outwards and the whole forward pass. Which
+    // is smaller depends on the arm (reverse: Stanford 4 %, the Panda 13 % and its URDF
+    // model 11 % fewer operations; forward: the UR5 9 %, CurvedWrist 6 %, the Z1 12 %):
+    // both are built, the smaller kept. Mixing them (q by one, q̇ by the other) shares less and was larger on
+    // every robot.
+    let build = |ne: &mut Ne, reverse: bool| {
         let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, all);
         let tau = taus(ne, &links, setup.convention);
         let n = tau.len();
         let mut outs = vec![ZERO; 2 * n * n];
-        for j in 0..n {
-            let along_q = q_direction(ne, j);
-            let along_qd = [(l.qd(j), ONE)];
-            let (mut memo_q, mut memo_qd) = (HashMap::default(), HashMap::default());
+        if reverse {
             for i in 0..n {
-                outs[i * n + j] = ne.g.derivative_along(tau[i], &along_q, &mut memo_q);
-                outs[n * n + i * n + j] = ne.g.derivative_along(tau[i], &along_qd, &mut memo_qd);
+                let grad = ne.g.gradient(tau[i]);
+                let adjoint = |v: usize| grad.get(&v).copied().unwrap_or(ZERO);
+                for j in 0..n {
+                    let mut d = ZERO;
+                    for (v, rate) in q_direction(ne, j) {
+                        let term = ne.g.mul(rate, adjoint(v));
+                        d = ne.g.add(d, term);
+                    }
+                    outs[i * n + j] = d;
+                    outs[n * n + i * n + j] = adjoint(l.qd(j));
+                }
+            }
+        } else {
+            for j in 0..n {
+                let along_q = q_direction(ne, j);
+                let along_qd = [(l.qd(j), ONE)];
+                let (mut memo_q, mut memo_qd) = (HashMap::default(), HashMap::default());
+                for i in 0..n {
+                    outs[i * n + j] = ne.g.derivative_along(tau[i], &along_q, &mut memo_q);
+                    outs[n * n + i * n + j] =
+                        ne.g.derivative_along(tau[i], &along_qd, &mut memo_qd);
+                }
             }
         }
         outs.extend(tau);
         outs
-    })
+    };
+    let forward_mode = smallest_form(setup, coefficients, a_start, true, |ne| build(ne, false));
+    let reverse_mode = smallest_form(setup, coefficients, a_start, true, |ne| build(ne, true));
+    let best = match (forward_mode, reverse_mode) {
+        (Some(f), Some(r)) => {
+            if r.size < f.size {
+                r
+            } else {
+                f
+            }
+        }
+        (f, r) => f.or(r)?,
+    };
+    // The outputs visited by direction (column by column, as forward differentiation
+    // builds them) or by τ_i (row by row, as the reverse sweeps do), besides the
+    // written order: which keeps fewer values alive depends on how they were built.
+    let n = setup.layout.n;
+    let (dq, dqd) = (
+        |i: usize, j: usize| i * n + j,
+        |i: usize, j: usize| n * n + i * n + j,
+    );
+    let taus = 2 * n * n..2 * n * n + n;
+    let by_column: Vec<usize> = (0..n)
+        .flat_map(|j| {
+            (0..n)
+                .map(move |i| dq(i, j))
+                .chain((0..n).map(move |i| dqd(i, j)))
+        })
+        .chain(taus.clone())
+        .collect();
+    let by_row: Vec<usize> = (0..n)
+        .flat_map(|i| {
+            (0..n)
+                .map(move |j| dq(i, j))
+                .chain((0..n).map(move |j| dqd(i, j)))
+        })
+        .chain(taus.clone())
+        .collect();
+    let tau_first: Vec<usize> = taus.chain(0..2 * n * n).collect();
+    let visits = [by_column, by_row, tau_first];
+    Some(lower(&best.g, &best.outs, Some(n), &visits).fold_negations())
 }
 
 /// ∂g/∂q (N² outputs, row-major), the Hessian of the potential energy: the upper
@@ -1478,7 +1610,7 @@ struct Form {
 /// Sizes do not depend on the emission order: [`smallest`] chooses that for the
 /// winning form only.
 fn best_form(g: Graph, outs: Vec<Id>, trig: Option<usize>) -> Form {
-    let size = |g: &Graph, outs: &[Id]| lower(g, outs, None).fold_negations().size();
+    let size = |g: &Graph, outs: &[Id]| lower(g, outs, None, &[]).fold_negations().size();
     let plain = size(&g, &outs);
     let (fg, fouts) = factored(&g, &outs);
     let f = size(&fg, &fouts);
@@ -1624,18 +1756,32 @@ impl Factor<'_> {
 
 /// The reachable part of the graph as a program, one temporary per node, the outputs
 /// assigned at the end: depth first from the outputs, or, given the number of joints,
-/// whichever of that and the same by stages ([`staged`]) [`spill_cost`] rates lower.
-fn lower(g: &Graph, outs: &[Id], joints: Option<usize>) -> Program {
+/// whichever of that and the same by stages ([`staged`]) [`spill_cost`] rates lower;
+/// each also with the outputs visited in the orders `visits` (permutations of the
+/// output indices) instead of their own.
+fn lower(g: &Graph, outs: &[Id], joints: Option<usize>, visits: &[Vec<usize>]) -> Program {
     // Why two orders, and what each gave: `schedule`'s module doc.
     let plain = emission_order(g, outs, &vec![0; g.nodes.len()]);
     let order = match joints {
         Some(joints) => {
-            let by_stage = emission_order(g, outs, &staged(g, joints));
-            if spill_cost(g, &by_stage, outs) < spill_cost(g, &plain, outs) {
-                by_stage
-            } else {
-                plain
+            let stages = staged(g, joints);
+            let by_stage = emission_order(g, outs, &stages);
+            let mut best = [plain, by_stage]
+                .into_iter()
+                .map(|o| (spill_cost(g, &o, outs), o))
+                .min_by_key(|(cost, _)| *cost)
+                .expect("two orders");
+            for visit in visits {
+                let visited: Vec<Id> = visit.iter().map(|&k| outs[k]).collect();
+                for stage in [&vec![0; g.nodes.len()], &stages] {
+                    let o = emission_order(g, &visited, stage);
+                    let cost = spill_cost(g, &o, outs);
+                    if cost < best.0 {
+                        best = (cost, o);
+                    }
+                }
             }
+            best.1
         }
         None => plain,
     };
@@ -1680,5 +1826,65 @@ fn lower(g: &Graph, outs: &[Id], joints: Option<usize>) -> Program {
         instrs,
         temps,
         outputs: outs.len(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value of `id` with variable v = `vars[v]` (memoised: the graphs share nodes).
+    fn eval(g: &Graph, id: Id, vars: &[f64], memo: &mut HashMap<Id, f64>) -> f64 {
+        if let Some(x) = memo.get(&id) {
+            return *x;
+        }
+        let x = match g.nodes[id.0 as usize] {
+            Node::Const(r) => r.to_f64(),
+            Node::Var(v) => vars[v],
+            Node::Add(a, b) => eval(g, a, vars, memo) + eval(g, b, vars, memo),
+            Node::Sub(a, b) => eval(g, a, vars, memo) - eval(g, b, vars, memo),
+            Node::Mul(a, b) => eval(g, a, vars, memo) * eval(g, b, vars, memo),
+            Node::Neg(a) => -eval(g, a, vars, memo),
+        };
+        memo.insert(id, x);
+        x
+    }
+
+    /// The reverse sweep's gradient equals forward differentiation along each variable,
+    /// on a graph with every kind of node, shared subexpressions, a square, a constant
+    /// factor and a variable the root does not read (values small integers: exact).
+    #[test]
+    fn gradient_agrees_with_forward_differentiation() {
+        for canonical in [false, true] {
+            let mut g = Graph::new(canonical);
+            let x: Vec<Id> = (0..5).map(|v| g.var(v)).collect();
+            let three = g.konst(Ratio::new(3, 1));
+            let p = g.mul(x[0], x[1]); // x0 x1
+            let q = g.sub(x[2], p); // x2 − x0 x1
+            let r = g.mul(q, q); // (x2 − x0 x1)²
+            let s = g.neg(x[3]);
+            let t = g.mul(s, p); // −x3 x0 x1
+            let u = g.add(r, t);
+            let w = g.mul(three, u);
+            let y = g.sub(x[1], x[0]);
+            let z = g.mul(w, y);
+            let root = g.add(z, q);
+            let grad = g.gradient(root);
+            let vars = [2.0, -3.0, 5.0, 7.0, 11.0];
+            for v in 0..5 {
+                let d = g.derivative(root, v, &mut HashMap::default());
+                let expect = eval(&g, d, &vars, &mut HashMap::default());
+                let got = grad
+                    .get(&v)
+                    .map_or(0.0, |&a| eval(&g, a, &vars, &mut HashMap::default()));
+                assert_eq!(got, expect, "∂/∂x{v}, canonical {canonical}");
+            }
+            assert!(!grad.contains_key(&4), "x4 is not read");
+            // Not vacuous: every derivative that the root has is non-zero here.
+            for v in 0..4 {
+                let d = g.derivative(root, v, &mut HashMap::default());
+                assert_ne!(eval(&g, d, &vars, &mut HashMap::default()), 0.0, "∂/∂x{v}");
+            }
+        }
     }
 }
