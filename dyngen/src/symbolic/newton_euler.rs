@@ -1008,8 +1008,8 @@ pub fn derivatives_program(
     // over the backward pass from link i outwards and the whole forward pass. Which
     // is smaller depends on the arm (reverse: Stanford 4 %, the Panda 13 % and its URDF
     // model 11 % fewer operations; forward: the UR5 9 %, CurvedWrist 6 %, the Z1 12 %):
-    // both are built, the smaller kept. Mixing them (q by one, q̇ by the other) shares less and was larger on
-    // every robot.
+    // both are built, the smaller kept. Mixing them (q by one, q̇ by the other)
+    // shares less and was larger on every robot.
     let build = |ne: &mut Ne, reverse: bool| {
         let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, all);
         let tau = taus(ne, &links, setup.convention);
