@@ -392,6 +392,17 @@ pub fn pinocchio_fixture(arm: &str) -> serde_json::Value {
     serde_json::from_str(&text).expect("json")
 }
 
+/// `tests/data/<arm>_pinocchio_dh.json`, the derivatives `tests/data/pinocchio_dh.py`
+/// computed with Pinocchio for a DH arm (schema in tests/data/README.md).
+pub fn pinocchio_dh_fixture(arm: &str) -> serde_json::Value {
+    let path = format!(
+        "{}/data/{arm}_pinocchio_dh.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).expect("json")
+}
+
 /// A fixture's JSON array of numbers as a vector.
 pub fn json_vector<const N: usize>(v: &serde_json::Value) -> SVector<f64, N> {
     let xs: Vec<f64> = v

@@ -3,8 +3,10 @@
 //! generated generic τ, g and forward dynamics (one direction per call), central
 //! differences of `dyngen::numeric` (which shares no code with the symbolic path), and
 //! Pinocchio's analytical derivatives (`computeRNEADerivatives`,
-//! `computeABADerivatives`, `computeGeneralizedGravityDerivatives`) for the URDF arms,
-//! from `tests/data/<arm>_pinocchio.json` (written by `tests/data/pinocchio_urdf.py`).
+//! `computeABADerivatives`, `computeGeneralizedGravityDerivatives`): for the URDF arms
+//! from `tests/data/<arm>_pinocchio.json` (written by `tests/data/pinocchio_urdf.py`),
+//! for the DH arms from `tests/data/<arm>_pinocchio_dh.json` (written by
+//! `tests/data/pinocchio_dh.py` from Pinocchio models built from the DH tables).
 //! Identities: ∂g/∂q symmetric (as the dual numbers compute it, column by column),
 //! ∂τ/∂q̇ = 0 at q̇ = 0 without friction, M ∂q̈/∂τ = 1.
 
@@ -347,17 +349,24 @@ derivative_tests!(
 );
 derivative_tests!(z1, robots::Z1, robots::Z1Params::default(), (0.0, 0.0));
 
-/// The URDF arms against Pinocchio's analytical derivatives at the fixtures' 50 states:
-/// ∂τ/∂q, ∂τ/∂q̇ (computeRNEADerivatives), ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹
-/// (computeABADerivatives at τ) and ∂g/∂q (computeGeneralizedGravityDerivatives).
+/// A robot's derivatives against Pinocchio's analytical ones at a fixture's 50 states:
+/// ∂τ/∂q, ∂τ/∂q̇ (computeRNEADerivatives at q, q̇, q̈), q̈, ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹
+/// (computeABADerivatives at the fixture's τ; q̈ against the state's) and ∂g/∂q
+/// (computeGeneralizedGravityDerivatives). `data` is a `*_pinocchio.json` (URDF arms,
+/// `tests/data/pinocchio_urdf.py`) or `*_pinocchio_dh.json` (DH arms,
+/// `tests/data/pinocchio_dh.py`) fixture. Returns the worst relative difference
+/// (`rel`) over every quantity and state; prints it per quantity.
 fn against_pinocchio<R: Derivatives<N, K>, const N: usize, const K: usize>(
     arm: &str,
+    data: &serde_json::Value,
     params: &R::Params,
 ) -> f64 {
-    let data = pinocchio_fixture(arm);
     let (vector, matrix) = (json_vector::<N>, json_matrix::<N>);
     let a = R::coefficients(params);
-    let mut worst = 0.0f64;
+    let names = [
+        "dtau_dq", "dtau_dqd", "qdd", "dqdd_dq", "dqdd_dqd", "Minv", "dg_dq",
+    ];
+    let mut worst = [0.0f64; 7];
     let states = data["states"].as_array().expect("states");
     assert!(states.len() >= 50);
     for s in states {
@@ -369,32 +378,117 @@ fn against_pinocchio<R: Derivatives<N, K>, const N: usize, const K: usize>(
         );
         let (dq, dqd) = R::inverse_dynamics_derivatives(&q, &qd, &qdd, &a);
         let fd = R::forward_dynamics_derivatives(&q, &qd, &tau, &a).expect("M > 0");
-        worst = worst
-            .max(rel(&dq, &matrix(&s["dtau_dq"])))
-            .max(rel(&dqd, &matrix(&s["dtau_dqd"])))
-            .max(rel(&fd.dqdd_dq, &matrix(&s["dqdd_dq"])))
-            .max(rel(&fd.dqdd_dqd, &matrix(&s["dqdd_dqd"])))
-            .max(rel(&fd.dqdd_dtau, &matrix(&s["Minv"])))
-            .max(rel(&R::gravity_derivative(&q, &a), &matrix(&s["dg_dq"])));
+        let d = [
+            rel(&dq, &matrix(&s["dtau_dq"])),
+            rel(&dqd, &matrix(&s["dtau_dqd"])),
+            rel(&fd.qdd, &qdd),
+            rel(&fd.dqdd_dq, &matrix(&s["dqdd_dq"])),
+            rel(&fd.dqdd_dqd, &matrix(&s["dqdd_dqd"])),
+            rel(&fd.dqdd_dtau, &matrix(&s["Minv"])),
+            rel(&R::gravity_derivative(&q, &a), &matrix(&s["dg_dq"])),
+        ];
+        for (w, x) in worst.iter_mut().zip(d) {
+            // NaN counts as the worst (`f64::max` would drop it).
+            *w = if x.is_nan() { f64::INFINITY } else { w.max(x) };
+        }
     }
-    eprintln!("{arm}: worst against Pinocchio's derivatives {worst:e}");
-    worst
+    let each: Vec<String> = names
+        .iter()
+        .zip(worst)
+        .map(|(n, w)| format!("{n} {w:.1e}"))
+        .collect();
+    let all = worst.iter().fold(0.0f64, |m, w| m.max(*w));
+    eprintln!(
+        "{arm}: worst against Pinocchio's derivatives {all:e} ({})",
+        each.join(", ")
+    );
+    all
 }
 
 #[test]
 fn urdf_arms_match_pinocchios_derivatives() {
     let ur5 = against_pinocchio::<robots::Ur5Urdf, 6, { robots::Ur5Urdf::K }>(
         "ur5",
+        &pinocchio_fixture("ur5"),
         &robots::Ur5UrdfParams::default(),
     );
     let panda = against_pinocchio::<robots::PandaUrdf, 7, { robots::PandaUrdf::K }>(
         "panda",
+        &pinocchio_fixture("panda"),
         &robots::PandaUrdfParams::default(),
     );
-    let z1 =
-        against_pinocchio::<robots::Z1, 6, { robots::Z1::K }>("z1", &robots::Z1Params::default());
+    let z1 = against_pinocchio::<robots::Z1, 6, { robots::Z1::K }>(
+        "z1",
+        &pinocchio_fixture("z1"),
+        &robots::Z1Params::default(),
+    );
     assert!(
         ur5 < 1e-9 && panda < 1e-9 && z1 < 1e-9,
         "{ur5:e} {panda:e} {z1:e}"
     );
+}
+
+/// `tests/data/<arm>_pinocchio_dh.json`, after checking that its states are the ones of
+/// the rtb-dh-oracle/1 file it was computed from (`input`): same q, q̇, q̈ and τ, bit for
+/// bit, so a regenerated input cannot leave a stale Pinocchio fixture behind.
+fn pinocchio_dh(arm: &str) -> serde_json::Value {
+    let data = pinocchio_dh_fixture(arm);
+    assert_eq!(data["schema"], "pinocchio-dh-oracle/1");
+    let input = data["input"].as_str().expect("input");
+    let path = format!("{}/data/{input}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let source: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let (ours, theirs) = (
+        data["states"].as_array().expect("states"),
+        source["states"].as_array().expect("states"),
+    );
+    assert_eq!(ours.len(), theirs.len(), "{arm}: states of {input}");
+    for (s, t) in ours.iter().zip(theirs) {
+        for k in ["q", "qd", "qdd", "tau"] {
+            assert_eq!(s[k], t[k], "{arm}: {k} differs from {input}'s");
+        }
+    }
+    data
+}
+
+/// The DH arms (derivatives: true) against Pinocchio models built from their DH tables
+/// by `tests/data/pinocchio_dh.py`: the Robotics Toolbox parameter sets
+/// (`rtb_params()`, states of the rtb fixtures) and the arms with sample parameters only
+/// (`sample_params()`, states written by `robots/examples/dh_fixtures.rs`).
+macro_rules! pinocchio_dh_tests {
+    ($($test:ident: $robot:ty, $params:expr, $arm:literal;)*) => {$(
+        #[test]
+        fn $test() {
+            fn body() {
+                let w = against_pinocchio::<$robot, { <$robot>::N }, { <$robot>::K }>(
+                    $arm,
+                    &pinocchio_dh($arm),
+                    &$params,
+                );
+                assert!(w < 1e-9, "{}: {w:e}", $arm);
+            }
+            on_a_big_stack(body);
+        }
+    )*};
+}
+
+pinocchio_dh_tests! {
+    stanford_matches_pinocchios_derivatives:
+        robots::Stanford, robots::stanford::rtb_params(), "stanford";
+    puma560_matches_pinocchios_derivatives:
+        robots::Puma560, robots::puma560::rtb_params(), "puma560";
+    ur5_matches_pinocchios_derivatives:
+        robots::Ur5, robots::ur5::rtb_params(), "ur5";
+    panda_matches_pinocchios_derivatives:
+        robots::Panda, robots::panda::rtb_params(), "panda";
+    planar2r_matches_pinocchios_derivatives:
+        robots::Planar2R, robots::planar2r::sample_params(), "planar2r";
+    anthropomorphic_matches_pinocchios_derivatives:
+        robots::Anthropomorphic3R, robots::anthropomorphic::sample_params(), "anthropomorphic";
+    cylindrical_matches_pinocchios_derivatives:
+        robots::Cylindrical, robots::cylindrical::sample_params(), "cylindrical";
+    scara_matches_pinocchios_derivatives:
+        robots::Scara, robots::scara::sample_params(), "scara";
+    curved_wrist_matches_pinocchios_derivatives:
+        robots::CurvedWrist, robots::curved_wrist::sample_params(), "curved_wrist";
 }
