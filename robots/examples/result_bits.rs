@@ -1,5 +1,6 @@
 //! Hashes of the bits of the generated functions' results, per robot, at 200 seeded
-//! states: one over the functions with a run-time AVX2 and FMA copy
+//! states (the dynamics and, every robot here having `derivatives: true`, their
+//! derivatives): one over the functions with a run-time AVX2 and FMA copy
 //! (`CPU_DISPATCHED`, `dyngen::cpu`), one over the others. Builds that compute with
 //! the same operations print the same. CI checks, on a CPU with AVX2 and FMA, that the
 //! default (x86_64 baseline) build prints the copies' hash of an `x86-64-v3` build and
@@ -9,27 +10,15 @@
 //!     cargo run -p robots --example result_bits
 
 use dyngen::nalgebra::SVector;
-use dyngen::Dynamics;
+use dyngen::Derivatives;
+use std::collections::BTreeSet;
 
-/// The functions `hash` covers.
-const HASHED: [&str; 10] = [
-    "inverse_dynamics",
-    "mass_matrix",
-    "coriolis_matrix",
-    "coriolis_vector",
-    "gravity",
-    "nonlinear_effects",
-    "regressor",
-    "kinetic_energy",
-    "potential_energy",
-    "forward_dynamics",
-];
-
-/// FNV-1a over the results' bits: (the functions in `copies`, the others).
-fn hash<R: Dynamics<N, K>, const N: usize, const K: usize>(
+/// FNV-1a over the results' bits: (the functions in `copies`, the others), and the
+/// names of the functions hashed.
+fn hash<R: Derivatives<N, K>, const N: usize, const K: usize>(
     p: &R::Params,
     copies: &[&str],
-) -> (u64, u64) {
+) -> (u64, u64, BTreeSet<&'static str>) {
     let a = R::coefficients(p);
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     let mut next = || {
@@ -39,7 +28,9 @@ fn hash<R: Dynamics<N, K>, const N: usize, const K: usize>(
         (state >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
     };
     let mut h = [0xcbf2_9ce4_8422_2325u64; 2];
-    let mut eat = |name: &str, xs: &[f64]| {
+    let mut hashed = BTreeSet::new();
+    let mut eat = |name: &'static str, xs: &[f64]| {
+        hashed.insert(name);
         let h = &mut h[usize::from(!copies.contains(&name))];
         for x in xs {
             *h ^= x.to_bits();
@@ -73,17 +64,41 @@ fn hash<R: Dynamics<N, K>, const N: usize, const K: usize>(
             Ok(v) => eat("forward_dynamics", v.as_slice()),
             Err(_) => eat("forward_dynamics", &[f64::NAN]),
         }
+        let (dq, dqd) = R::inverse_dynamics_derivatives(&q, &qd, &qdd, &a);
+        eat("inverse_dynamics_derivatives", dq.as_slice());
+        eat("inverse_dynamics_derivatives", dqd.as_slice());
+        let (t, dq, dqd) = R::inverse_dynamics_with_derivatives(&q, &qd, &qdd, &a);
+        for x in [t.as_slice(), dq.as_slice(), dqd.as_slice()] {
+            eat("inverse_dynamics_with_derivatives", x);
+        }
+        eat(
+            "gravity_derivative",
+            R::gravity_derivative(&q, &a).as_slice(),
+        );
+        match R::forward_dynamics_derivatives(&q, &qd, &tau, &a) {
+            Ok(f) => {
+                for x in [
+                    f.qdd.as_slice(),
+                    f.dqdd_dq.as_slice(),
+                    f.dqdd_dqd.as_slice(),
+                    f.dqdd_dtau.as_slice(),
+                ] {
+                    eat("forward_dynamics_derivatives", x);
+                }
+            }
+            Err(_) => eat("forward_dynamics_derivatives", &[f64::NAN]),
+        }
     }
-    (h[0], h[1])
+    (h[0], h[1], hashed)
 }
 
 macro_rules! show {
     ($robot:ident, $n:literal, $k:literal, $params:expr) => {{
         let copies = &robots::$robot::CPU_DISPATCHED;
-        let (c, r) = hash::<robots::$robot, $n, $k>(&$params, copies);
-        // Copies among the hashed functions (a derivative function may have one where
-        // none of these has).
-        let c = if !HASHED.iter().any(|f| copies.contains(f)) {
+        let (c, r, hashed) = hash::<robots::$robot, $n, $k>(&$params, copies);
+        // Copies among the hashed functions (`forward_dynamics_factored` may have one
+        // where none of these has).
+        let c = if !hashed.iter().any(|f| copies.contains(f)) {
             "none".to_string()
         } else {
             format!("{c:016x}")

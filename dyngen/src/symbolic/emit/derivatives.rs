@@ -5,7 +5,7 @@
 use super::super::optimize::Program;
 use super::super::{Derivation, DerivativePrograms, PolyData, Term};
 use super::body::{matrix, var_ident, vector, Body};
-use super::dispatch::Ty;
+use super::dispatch::{worth_dispatching, Ty};
 use super::program::program_body;
 use super::solve::{
     forward_inputs, ldlt_factor, ldlt_inverse, ldlt_substitute, mass_pattern, Pattern,
@@ -17,8 +17,9 @@ use std::collections::BTreeSet;
 
 /// One generated function: name, doc, arguments, return type, body, the functions it
 /// calls ([`super::functions::items`]'s dispatching closure).
-pub(super) type Emit<'a> =
-    dyn FnMut(&str, &str, &[(&str, Ty)], Ty, &TokenStream, &[&str]) -> TokenStream + 'a;
+/// The last argument, where given, decides whether it has a copy (a group's choice).
+pub(super) type Emit<'a> = dyn FnMut(&str, &str, &[(&str, Ty)], Ty, &TokenStream, &[&str], Option<bool>) -> TokenStream
+    + 'a;
 
 /// The derivative functions, where the derivation has their programs.
 pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream {
@@ -34,6 +35,25 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
     let triple = quote!((#vn, #mnn, #mnn));
     let fwd = quote!(::core::result::Result<::dyngen::ForwardDerivatives<T, #n>, ::dyngen::NotPositiveDefinite>);
     let (q, qd, qdd, a) = (("q", &vn), ("qd", &vn), ("qdd", &vn), ("a", &vk));
+    let (inverse, factored_fn, forward) = (
+        inverse_body(d, &pr.inverse),
+        factored_body(d, model),
+        forward_body(d, model),
+    );
+    // `forward_dynamics_derivatives` computes with its own body and the results of
+    // `forward_dynamics_factored` and `inverse_dynamics_with_derivatives`: the three
+    // have a copy or none, so its results come from one instruction set (what an
+    // x86-64-v3 build computes, or what the baseline does), not a mixture. The two
+    // programs decide: they hold most of the work, and a copy costs a call (on the
+    // cylindrical arm ∂τ takes 10 ns, and its own products alone would be worth one).
+    let group = worth_dispatching(&inverse) || worth_dispatching(&factored_fn);
+    // What `forward_dynamics_factored` calls without a forward program of its own; the
+    // group follows those functions' copies together.
+    let factored_calls: &[&str] = if d.programs.forward.is_none() {
+        &["inverse_dynamics", "mass_matrix"]
+    } else {
+        &[]
+    };
     let mut out = TokenStream::new();
     // One body holds the derivative program: the other functions call the public
     // (dispatched) function, which LLVM does not inline, so the program is compiled
@@ -46,8 +66,9 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
          Newton–Euler recursion's work with τ.",
         &[q, qd, qdd, a],
         &triple,
-        &inverse_body(d, &pr.inverse),
-        &[],
+        &inverse,
+        factored_calls,
+        Some(group),
     ));
     out.extend(f(
         "inverse_dynamics_derivatives",
@@ -61,6 +82,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
         },
         // Its results are that function's: it has a copy where that one has.
         &["inverse_dynamics_with_derivatives"],
+        None,
     ));
     out.extend(f(
         "gravity_derivative",
@@ -70,6 +92,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
         &mnn,
         &gravity_body(d, pr),
         &[],
+        None,
     ));
     let factored =
         quote!(::core::result::Result<(#vn, ::dyngen::Ldlt<T, #n>), ::dyngen::NotPositiveDefinite>);
@@ -80,12 +103,9 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
          the same M; an error when M is not positive definite for these numbers.",
         &[q, qd, ("tau", &vn), a],
         &factored,
-        &factored_body(d, model),
-        if d.programs.forward.is_none() {
-            &["inverse_dynamics", "mass_matrix"]
-        } else {
-            &[]
-        },
+        &factored_fn,
+        factored_calls,
+        Some(group),
     ));
     out.extend(f(
         "forward_dynamics_derivatives",
@@ -94,11 +114,12 @@ pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream 
          is not positive definite for these numbers.",
         &[q, qd, ("tau", &vn), a],
         &fwd,
-        &forward_body(d, model),
+        &forward,
         &[
             "forward_dynamics_factored",
             "inverse_dynamics_with_derivatives",
         ],
+        Some(group),
     ));
     out
 }

@@ -19,7 +19,7 @@ const DISPATCH_MIN_FUSED: usize = 32;
 /// steps per group, and AVX2 takes four angles at once; the planar 2R arm's τ went
 /// from 17.4 to 14.8 ns) or the body has at least [`DISPATCH_MIN_FUSED`] fused
 /// multiply–adds.
-fn worth_dispatching(body: &TokenStream) -> bool {
+pub(super) fn worth_dispatching(body: &TokenStream) -> bool {
     // The calls `cpu.<method>(…)`, found in the tokens (their text form differs
     // between proc-macro2's and the compiler's printers).
     fn count(ts: TokenStream, fused: &mut usize, trig: &mut bool) {
@@ -52,7 +52,8 @@ fn worth_dispatching(body: &TokenStream) -> bool {
 /// One generated function over any scalar `T`. `__name` holds the body, which takes
 /// its multiply–adds and sin/cos from a `cpu: C` value (`dyngen::cpu`); `name` runs it
 /// through `dyngen::cpu::dispatch` where the body is [`worth_dispatching`] (or
-/// `inherit`: it calls a function that is), so with `AvxFma` inside a function compiled
+/// `copy` says otherwise: `Some(true)` where it calls a function that is, or belongs
+/// to a group that is; `Some(false)` where its group is not), so with `AvxFma` inside a function compiled
 /// for AVX2 and FMA when the build's target lacks them, `T` is `f64` and the CPU has
 /// them, and with `Baseline` otherwise. Returns the tokens and
 /// whether there is such a copy.
@@ -63,14 +64,14 @@ pub(super) fn dispatched(
     args: &[(&str, Ty)],
     ret: Ty,
     body: &TokenStream,
-    inherit: bool,
+    copy: Option<bool>,
 ) -> (TokenStream, bool) {
     let name_id = format_ident!("{}", name);
     let inner = format_ident!("__{}", name);
     let ids: Vec<Ident> = args.iter().map(|(a, _)| format_ident!("{}", a)).collect();
     let tys: Vec<&TokenStream> = args.iter().map(|(_, ty)| *ty).collect();
     let bound = quote!(::dyngen::nalgebra::RealField + Copy + 'static);
-    let worth = inherit || worth_dispatching(body);
+    let worth = copy.unwrap_or_else(|| worth_dispatching(body));
     let call = if worth {
         // A struct of the arguments whose `Body::run` is the body: `dispatch` runs it
         // inside its AVX2 and FMA function, so the generated code has no `unsafe`.

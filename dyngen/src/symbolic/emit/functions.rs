@@ -60,15 +60,19 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
     let mut with_copy: Vec<String> = Vec::new();
     // `calls`: the other generated functions the body runs (with its `cpu`, or through
     // their public, dispatched entry); it gets a copy where one of them has one, so
-    // `CPU_DISPATCHED` names every function whose results come from a copy.
+    // `CPU_DISPATCHED` names every function whose results come from a copy. Otherwise
+    // `group`, where given, decides instead of the body (functions whose results are
+    // combined take a copy together).
     let mut f = |name: &str,
                  doc: &str,
                  args: &[(&str, Ty)],
                  ret: Ty,
                  body: &TokenStream,
-                 calls: &[&str]| {
-        let inherit = calls.iter().any(|c| with_copy.iter().any(|w| w == c));
-        let (tokens, worth) = dispatched(model, name, doc, args, ret, body, inherit);
+                 calls: &[&str],
+                 group: Option<bool>| {
+        let inherits = calls.iter().any(|c| with_copy.iter().any(|w| w == c));
+        let copy = inherits.then_some(true).or(group);
+        let (tokens, worth) = dispatched(model, name, doc, args, ret, body, copy);
         if worth {
             with_copy.push(name.to_string());
         }
@@ -83,6 +87,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &mnn,
         &b.mass,
         &[],
+        None,
     ));
     dynamics.extend(f(
         "coriolis_matrix",
@@ -91,6 +96,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &mnn,
         &b.coriolis,
         &[],
+        None,
     ));
     dynamics.extend(f(
         "coriolis_vector",
@@ -99,6 +105,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &vn,
         &b.coriolis_vector,
         &[],
+        None,
     ));
     dynamics.extend(f(
         "gravity",
@@ -107,6 +114,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &vn,
         &b.gravity,
         &[],
+        None,
     ));
     dynamics.extend(f(
         "nonlinear_effects",
@@ -116,6 +124,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &vn,
         &b.nonlinear_effects,
         &[],
+        None,
     ));
     dynamics.extend(f(
         "inverse_dynamics",
@@ -124,6 +133,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &vn,
         &b.inverse_dynamics,
         &[],
+        None,
     ));
     let mut more = friction_item(d, &b.friction);
     more.extend(f(
@@ -133,6 +143,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &scalar,
         &b.kinetic,
         &[],
+        None,
     ));
     more.extend(f(
         "potential_energy",
@@ -141,6 +152,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &scalar,
         &b.potential,
         &[],
+        None,
     ));
     more.extend(f(
         "regressor",
@@ -149,6 +161,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         &mnk,
         &b.regressor,
         &[],
+        None,
     ));
     more.extend(f(
         "forward_dynamics",
@@ -162,6 +175,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
         } else {
             &[]
         },
+        None,
     ));
     more.extend(super::derivatives::items(d, model, &mut f));
     Functions {
