@@ -23,7 +23,7 @@
 //! reported are the median and the minimum over batches of (batch time / calls).
 //! Every call reads its state from a ring of 64 pre-generated random states
 //! (SplitMix64, fixed seed; the same states `examples/pinocchio_states.rs` writes
-//! for the Stanford arm) through `std::hint::black_box`, the coefficient vector a and
+//! for the Stanford arm and for PandaUrdf) through `std::hint::black_box`, the coefficient vector a and
 //! the parameters go through `black_box` on every call too, and every output escapes
 //! through `black_box(&output)` where the call wrote it (as the Pinocchio program's
 //! `escape(data.M.data())`), so nothing can be hoisted or constant-folded. The loop and

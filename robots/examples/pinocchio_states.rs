@@ -1,48 +1,61 @@
-//! States and the generated dynamics of the Stanford arm (Robotics Toolbox
-//! parameters, `stanford::rtb_params`), as CSV, for the side-by-side comparison with
-//! Pinocchio in `tests/pinocchio/` (whose C++ program reads this file and checks its
-//! own τ, M, g, C q̇ + g and their derivatives against these values before timing
-//! anything).
+//! States and the generated dynamics of one robot, as CSV, for the side-by-side
+//! comparison with Pinocchio in `tests/pinocchio/` (whose C++ program reads this file
+//! and checks its own τ, M, g, C q̇ + g and their derivatives against these values
+//! before timing anything). Two robots:
 //!
-//! Run: `cargo run --release -p robots --example pinocchio_states -- states.csv`
-//! (without a path it writes to standard output).
+//! - `Stanford` (the default): the Stanford arm with the Robotics Toolbox parameters
+//!   (`stanford::rtb_params`), N = 6;
+//! - `PandaUrdf`: the Franka Panda read from `tests/data/urdf/panda.urdf` up to
+//!   `panda_joint7` (`robots::PandaUrdf`) with the URDF's own inertias
+//!   (`PandaUrdfParams::default()`), N = 7.
 //!
-//! One header line, then one line per state with 6 × 6 + 7 × 36 = 288 columns:
-//! `q1..q6, qd1..qd6, qdd1..qdd6` (the state), then the generated
-//! `tau1..tau6` (`inverse_dynamics`), `g1..g6` (`gravity`), `c1..c6`
-//! (`coriolis_vector`, C(q, q̇) q̇ without gravity) and `M11, M12, …, M66` (`mass_matrix`,
-//! row-major), then the derivatives, each a 6 × 6 matrix written row-major as
-//! `NAME{i}{j}` (i, j = 1..6; entry ∂y_i/∂x_j):
+//! Run: `cargo run --release -p robots --example pinocchio_states -- [--robot
+//! Stanford|PandaUrdf] [states.csv]` (without a path it writes to standard output).
+//!
+//! One header line, then one line per state with 6 N + 7 N² columns (Stanford: 288,
+//! PandaUrdf: 385): `q1..qN, qd1..qdN, qdd1..qddN` (the state), then the generated
+//! `tau1..tauN` (`inverse_dynamics`), `g1..gN` (`gravity`), `c1..cN`
+//! (`coriolis_vector`, C(q, q̇) q̇ without gravity) and `M11, M12, …, MNN`
+//! (`mass_matrix`, row-major), then the derivatives, each an N × N matrix written
+//! row-major as `NAME{i}{j}` (i, j = 1..N, written one after the other without a
+//! separator; entry ∂y_i/∂x_j):
 //!
 //! | columns | dyngen | meaning |
 //! | --- | --- | --- |
-//! | `dtau_dq11..dtau_dq66` | `inverse_dynamics_derivatives(q, q̇, q̈).0` | ∂τ/∂q |
-//! | `dtau_dqd11..dtau_dqd66` | `inverse_dynamics_derivatives(q, q̇, q̈).1` | ∂τ/∂q̇ |
-//! | `dqdd_dq11..dqdd_dq66` | `forward_dynamics_derivatives(q, q̇, τ).dqdd_dq` | ∂q̈/∂q |
-//! | `dqdd_dqd11..dqdd_dqd66` | `forward_dynamics_derivatives(q, q̇, τ).dqdd_dqd` | ∂q̈/∂q̇ |
-//! | `Minv11..Minv66` | `forward_dynamics_derivatives(q, q̇, τ).dqdd_dtau` | ∂q̈/∂τ = M⁻¹ |
-//! | `dg_dq11..dg_dq66` | `gravity_derivative(q)` | ∂g/∂q |
+//! | `dtau_dq11..dtau_dqNN` | `inverse_dynamics_derivatives(q, q̇, q̈).0` | ∂τ/∂q |
+//! | `dtau_dqd11..dtau_dqdNN` | `inverse_dynamics_derivatives(q, q̇, q̈).1` | ∂τ/∂q̇ |
+//! | `dqdd_dq11..dqdd_dqNN` | `forward_dynamics_derivatives(q, q̇, τ).dqdd_dq` | ∂q̈/∂q |
+//! | `dqdd_dqd11..dqdd_dqdNN` | `forward_dynamics_derivatives(q, q̇, τ).dqdd_dqd` | ∂q̈/∂q̇ |
+//! | `Minv11..MinvNN` | `forward_dynamics_derivatives(q, q̇, τ).dqdd_dtau` | ∂q̈/∂τ = M⁻¹ |
+//! | `dg_dq11..dg_dqNN` | `gravity_derivative(q)` | ∂g/∂q |
+//!
+//! The `NAME{i}{j}` scheme is unambiguous only for N ≤ 9 (for N ≥ 10, `M111` could be
+//! (1, 11) or (11, 1)); both robots here have N ≤ 7, and `main` refuses N ≥ 10.
 //!
 //! The forward derivatives are taken at (q, q̇, τ) with τ this state's `tau`, so their q̈
 //! is the state's q̈ (checked here to 1e-9). Consumers should find columns by header
 //! name. Numbers are printed in Rust's shortest round-trip form, so they are read back
 //! exactly.
 //!
-//! The 64 states are the ring of `benches/dynamics.rs` for the Stanford arm (same
-//! generator, seed and ranges): revolute angles in [−π, π), the prismatic joint 3 in
-//! [0.3, 1.3) m, rates and accelerations in [−2, 2).
+//! The 64 states are the ring `benches/dynamics.rs` times for the same robot (same
+//! generator, seed, ranges and order of draws): revolute angles in [−π, π), prismatic
+//! joints in the robot's stroke (Stanford's joint 3: [0.3, 1.3) m; the Panda has none),
+//! rates and accelerations in [−2, 2).
 
 use dyngen::nalgebra::SVector;
-use dyngen::JointKind;
+use dyngen::{Derivatives, JointKind};
 use robots::stanford::{rtb_params, Stanford};
+use robots::{PandaUrdf, PandaUrdfParams};
 use std::fmt::Write as _;
 
 /// The seed and size of `benches/dynamics.rs`'s ring; keep in sync with it.
 const SEED: u64 = 0x5EED_BE9C;
 const STATES: usize = 64;
-const STROKE: (f64, f64) = (0.3, 1.3);
+/// The prismatic strokes `benches/dynamics.rs` gives these robots; keep in sync.
+const STANFORD_STROKE: (f64, f64) = (0.3, 1.3);
+const PANDA_URDF_STROKE: (f64, f64) = (0.0, 0.0);
 
-/// The 6 × 6 matrices of a line, in order (see the table above).
+/// The N × N matrices of a line, in order (see the table above).
 const MATRICES: [&str; 7] = [
     "M", "dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd", "Minv", "dg_dq",
 ];
@@ -63,20 +76,25 @@ impl Rng {
     }
 }
 
-fn main() {
-    let params = rtb_params();
-    let model = Stanford::model(&params);
-    let a = Stanford::coefficients(&params);
+/// The CSV text (header and `STATES` lines) for robot `R`.
+fn states<R: Derivatives<N, K>, const N: usize, const K: usize>(
+    params: &R::Params,
+    stroke: (f64, f64),
+) -> String {
+    assert!(N <= 9, "the NAME{{i}}{{j}} column names are ambiguous for N >= 10");
+    let model = R::model(params);
+    let a = R::coefficients(params);
     let kinds: Vec<JointKind> = model.links.iter().map(|l| l.kind).collect();
+    assert_eq!(kinds.len(), N);
 
     let mut out = String::new();
     let mut header: Vec<String> = Vec::new();
     for prefix in ["q", "qd", "qdd", "tau", "g", "c"] {
-        header.extend((1..=6).map(|i| format!("{prefix}{i}")));
+        header.extend((1..=N).map(|i| format!("{prefix}{i}")));
     }
     for prefix in MATRICES {
-        for i in 1..=6 {
-            header.extend((1..=6).map(|j| format!("{prefix}{i}{j}")));
+        for i in 1..=N {
+            header.extend((1..=N).map(|j| format!("{prefix}{i}{j}")));
         }
     }
     out += &header.join(",");
@@ -84,26 +102,26 @@ fn main() {
 
     let mut rng = Rng(SEED);
     for _ in 0..STATES {
-        let q = SVector::<f64, 6>::from_fn(|i, _| match kinds[i] {
+        let q = SVector::<f64, N>::from_fn(|i, _| match kinds[i] {
             JointKind::Revolute => rng.range(-std::f64::consts::PI, std::f64::consts::PI),
-            JointKind::Prismatic => rng.range(STROKE.0, STROKE.1),
+            JointKind::Prismatic => rng.range(stroke.0, stroke.1),
         });
-        let qd = SVector::<f64, 6>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let qdd = SVector::<f64, 6>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let tau = Stanford::inverse_dynamics(&q, &qd, &qdd, &a);
-        let g = Stanford::gravity(&q, &a);
-        let c = Stanford::coriolis_vector(&q, &qd, &a);
-        let m = Stanford::mass_matrix(&q, &a);
-        let (dtau_dq, dtau_dqd) = Stanford::inverse_dynamics_derivatives(&q, &qd, &qdd, &a);
-        let fd = Stanford::forward_dynamics_derivatives(&q, &qd, &tau, &a)
-            .expect("M is positive definite on the Stanford arm's states");
-        let dg_dq = Stanford::gravity_derivative(&q, &a);
+        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let qdd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
+        let g = R::gravity(&q, &a);
+        let c = R::coriolis_vector(&q, &qd, &a);
+        let m = R::mass_matrix(&q, &a);
+        let (dtau_dq, dtau_dqd) = R::inverse_dynamics_derivatives(&q, &qd, &qdd, &a);
+        let fd = R::forward_dynamics_derivatives(&q, &qd, &tau, &a)
+            .unwrap_or_else(|_| panic!("M is not positive definite on a state of {}", R::NAME));
+        let dg_dq = R::gravity_derivative(&q, &a);
         let qdd_err = (fd.qdd - qdd).amax() / qdd.amax();
         assert!(
             qdd_err <= 1e-9,
             "forward_dynamics_derivatives(q, q̇, τ(q, q̇, q̈)).qdd differs from q̈ by {qdd_err:e}"
         );
-        let mut row: Vec<f64> = Vec::with_capacity(288);
+        let mut row: Vec<f64> = Vec::with_capacity(header.len());
         for v in [&q, &qd, &qdd, &tau, &g, &c] {
             row.extend(v.iter());
         }
@@ -116,8 +134,8 @@ fn main() {
             &fd.dqdd_dtau,
             &dg_dq,
         ] {
-            for i in 0..6 {
-                row.extend((0..6).map(|j| mat[(i, j)]));
+            for i in 0..N {
+                row.extend((0..N).map(|j| mat[(i, j)]));
             }
         }
         debug_assert_eq!(row.len(), header.len());
@@ -131,11 +149,40 @@ fn main() {
         out += &line;
         out.push('\n');
     }
+    out
+}
 
-    match std::env::args().nth(1) {
+fn main() {
+    let mut robot = String::from("Stanford");
+    let mut path = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--robot" => robot = args.next().expect("--robot needs a name"),
+            _ => path = Some(arg),
+        }
+    }
+    let (name, out) = match robot.to_lowercase().as_str() {
+        "stanford" => (
+            "Stanford-arm",
+            states::<Stanford, 6, { Stanford::K }>(&rtb_params(), STANFORD_STROKE),
+        ),
+        "pandaurdf" | "panda" => (
+            "PandaUrdf",
+            states::<PandaUrdf, 7, { PandaUrdf::K }>(
+                &PandaUrdfParams::default(),
+                PANDA_URDF_STROKE,
+            ),
+        ),
+        other => {
+            eprintln!("unknown robot {other:?}: Stanford or PandaUrdf");
+            std::process::exit(2);
+        }
+    };
+    match path {
         Some(path) => {
             std::fs::write(&path, out).unwrap_or_else(|e| panic!("writing {path}: {e}"));
-            eprintln!("wrote {STATES} Stanford-arm states to {path}");
+            eprintln!("wrote {STATES} {name} states to {path}");
         }
         None => print!("{out}"),
     }

@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""Joins dyngen's and Pinocchio's timings of the Stanford arm into one Markdown table.
+"""Joins dyngen's and Pinocchio's timings into Markdown tables, per robot.
 
 Usage: compare.py DYNGEN.csv PINOCCHIO.csv
 
 DYNGEN.csv is written by `cargo bench -p robots --bench dynamics -- --csv ...`,
-PINOCCHIO.csv by `stanford_pinocchio ... --csv ...`; both have the columns
-robot,function,implementation,median_ns,min_ns (Pinocchio's adds `what`).
+PINOCCHIO.csv by `pinocchio_bench ... --csv ...`; both have the columns
+robot,function,implementation,median_ns,min_ns (Pinocchio's adds `what`). The robot
+column holds dyngen's robot name (Stanford, PandaUrdf); every robot of PINOCCHIO.csv
+gets its own section, in the order of that file, with a header line naming it.
 Ratios are dyngen's generated code over Pinocchio: below 1 means dyngen is faster.
-Two tables: medians over batches, and minima over batches (the best batch of each,
-which a busy, shared machine disturbs least).
+Two tables per robot: medians over batches, and minima over batches (the best batch
+of each, which a busy, shared machine disturbs least).
 
 The derivative rows (inverse_dynamics_derivatives, inverse_dynamics_with_derivatives,
 forward_dynamics_derivatives, gravity_derivative) show n/a where either CSV lacks them
@@ -39,9 +41,18 @@ FUNCTIONS = [
 DERIVATIVES = [f for f, *_ in FUNCTIONS if "deriv" in f]
 
 
+# dyngen's robot name -> (the header line's label, number of joints)
+ROBOTS = {
+    "Stanford": ("Stanford arm (Robotics Toolbox parameters; Pinocchio model from the DH table)", 6),
+    "PandaUrdf": ("Franka Panda from tests/data/urdf/panda.urdf up to panda_joint7 (dyngen"
+                  " `robots::PandaUrdf`; Pinocchio `urdf::buildModel` + `buildReducedModel`,"
+                  " fingers locked at 0)", 7),
+}
+
+
 def load(path):
     with open(path, newline="") as f:
-        return [r for r in csv.DictReader(f) if r["robot"] == "Stanford"]
+        return list(csv.DictReader(f))
 
 
 def best(rows, function, implementation):
@@ -113,8 +124,24 @@ def duals(dyn):
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
-    dyn, pin = load(sys.argv[1]), load(sys.argv[2])
+    dyn_all, pin_all = load(sys.argv[1]), load(sys.argv[2])
+    robots = list(dict.fromkeys(r["robot"] for r in pin_all))
+    if not robots:
+        sys.exit(f"{sys.argv[2]}: no rows")
+    for k, robot in enumerate(robots):
+        if k:
+            print()
+        section(robot, [r for r in dyn_all if r["robot"] == robot],
+                [r for r in pin_all if r["robot"] == robot])
+
+
+def section(robot, dyn, pin):
+    label, n = ROBOTS.get(robot, (robot, None))
+    print(f"## {robot}: {label}")
+    print()
     notes = {}
+    if not dyn:
+        notes[f"no dyngen rows for robot {robot} in the dyngen CSV"] = []
     print("Median ns/call over batches:")
     print()
     table(dyn, pin, "median_ns", notes)
@@ -127,7 +154,8 @@ def main():
         notes["no dyngen_dual rows in the dyngen CSV (no dual-number baseline timed)"] = []
     print("Ratios below 1 mean dyngen's generated code is faster.")
     print("`nonlinear_effects` on dyngen's side is C q̇ + g in one generated program.")
-    print("Pinocchio's crba fills the upper triangle only; dyngen's mass_matrix fills all 36 entries.")
+    entries = f"all {n * n}" if n else "all N²"
+    print(f"Pinocchio's crba fills the upper triangle only; dyngen's mass_matrix fills {entries} entries.")
     print("Derivatives: computeRNEADerivatives also gives τ and ∂τ/∂q̈ = M (upper triangle), so it"
           " stands against both `inverse_dynamics_derivatives` and"
           " `inverse_dynamics_with_derivatives`; CodeGenRNEADerivatives gives ∂τ/∂q, ∂τ/∂q̇, M"

@@ -1,12 +1,24 @@
-// The Stanford arm in Pinocchio, side by side with dyngen.
+// An arm in Pinocchio, side by side with dyngen: the Stanford arm or the Franka Panda.
 //
-// Builds the arm as a Pinocchio model from its standard DH table with the numbers of
-// Corke's Robotics Toolbox for Python 1.5.0 (`models.DH.Stanford()`, the same as
-// `robots::stanford::rtb_params()`), reads the states and dyngen's generated tau, M,
-// g, C(q, qd) qd and derivatives (dtau/dq, dtau/dqd; dqdd/dq, dqdd/dqd, Minv at
-// (q, qd, tau); dg/dq) written by `cargo run -p robots --example pinocchio_states`,
-// checks that Pinocchio agrees to 1e-9 (relative to the largest entry) on every state,
-// and only then times
+// --robot stanford (the default): builds the Stanford arm as a Pinocchio model from
+// its standard DH table with the numbers of Corke's Robotics Toolbox for Python 1.5.0
+// (`models.DH.Stanford()`, the same as `robots::stanford::rtb_params()`).
+// --robot panda --urdf PATH: the Franka Panda from its URDF (tests/data/urdf/panda.urdf):
+// pinocchio::urdf::buildModel + pinocchio::buildReducedModel locking the joints past
+// panda_joint7 (the fingers) at 0, as tests/data/pinocchio_urdf.py does in Python. The
+// parsing runs in the helper program pinocchio_urdf_model (beside this program, or
+// $DYNGEN_PIN_URDF_HELPER), compiled with the wheel's own flags: the wheel's
+// libpinocchio_parsers.so fills a Model inside the library, whose layout is not that
+// of this -march=native build (see pinocchio_urdf_model.cpp). This program rebuilds
+// the same joints and bodies from the helper's exact text and checks its rnea against
+// the helper's on three states before anything else.
+//
+// Then it reads the states and dyngen's generated tau, M, g, C(q, qd) qd and
+// derivatives (dtau/dq, dtau/dqd; dqdd/dq, dqdd/dqd, Minv at (q, qd, tau); dg/dq)
+// written by `cargo run -p robots --example pinocchio_states -- --robot ROBOT`
+// (N joints, N from the CSV header, which must match the model), checks that
+// Pinocchio agrees to 1e-9 (relative to the largest entry) on every state, and only
+// then times
 //   (a) numeric Pinocchio: rnea, crba (LOCAL and WORLD), computeGeneralizedGravity,
 //       nonLinearEffects, computeRNEADerivatives, computeABADerivatives,
 //       computeGeneralizedGravityDerivatives;
@@ -20,7 +32,8 @@
 //       pre-packed).
 // Codegen outputs are checked against the same values before they are timed.
 //
-// Usage: stanford_pinocchio STATES.csv [--quick] [--csv OUT.csv] [--no-codegen]
+// Usage: pinocchio_bench STATES.csv [--robot stanford | --robot panda --urdf PATH
+//        [--last-joint NAME]] [--quick] [--csv OUT.csv] [--no-codegen]
 //        (DYNGEN_BENCH_QUICK=1 also selects the quick mode; PIN_CG_FLAGS sets the
 //        flags the generated C code is compiled with, default "-O3 -march=native").
 //
@@ -42,9 +55,11 @@
 #include "pinocchio/multibody/joint.hpp"
 
 #include <dlfcn.h>
+#include <stdio.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -149,6 +164,107 @@ pinocchio::Model stanford_model()
   return model;
 }
 
+// The Panda (or another URDF arm): the helper's text (see pinocchio_urdf_model.cpp),
+// rebuilt joint by joint. `checks` receives the helper's rnea values (q, v, a, tau).
+pinocchio::Model urdf_model(const std::string & text, std::vector<std::vector<double>> & checks)
+{
+  pinocchio::Model model;
+  std::stringstream in(text);
+  std::string line;
+  bool named = false, gravity = false;
+  while (std::getline(in, line))
+  {
+    std::stringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    auto numbers = [&](std::size_t n) {
+      std::vector<double> x(n);
+      for (double & v : x)
+        if (!(ls >> v))
+          throw std::runtime_error("URDF helper: short line: " + line);
+      return x;
+    };
+    if (tag == "name")
+    {
+      ls >> model.name;
+      named = true;
+    }
+    else if (tag == "gravity")
+    {
+      const std::vector<double> g = numbers(3);
+      model.gravity.linear(Vector3d(g[0], g[1], g[2]));
+      gravity = true;
+    }
+    else if (tag == "locked")
+      std::cout << "URDF joints locked at 0 (buildReducedModel):" << line.substr(6) << "\n";
+    else if (tag == "joint")
+    {
+      std::string name, parent;
+      char kind;
+      ls >> name >> parent >> kind;
+      const std::vector<double> x = numbers(3 + 9 + 3 + 1 + 3 + 6);
+      if (!model.existJointName(parent))
+        throw std::runtime_error("URDF helper: joint " + name + ": unknown parent " + parent);
+      const Vector3d axis(x[0], x[1], x[2]);
+      Eigen::Matrix3d r;
+      r << x[3], x[4], x[5], x[6], x[7], x[8], x[9], x[10], x[11];
+      const pinocchio::SE3 placement(r, Vector3d(x[12], x[13], x[14]));
+      const pinocchio::JointIndex p = model.getJointId(parent);
+      pinocchio::JointIndex id;
+      if (kind == 'R' && axis == Vector3d::UnitX())
+        id = model.addJoint(p, pinocchio::JointModelRX(), placement, name);
+      else if (kind == 'R' && axis == Vector3d::UnitY())
+        id = model.addJoint(p, pinocchio::JointModelRY(), placement, name);
+      else if (kind == 'R' && axis == Vector3d::UnitZ())
+        id = model.addJoint(p, pinocchio::JointModelRZ(), placement, name);
+      else if (kind == 'R')
+        id = model.addJoint(p, pinocchio::JointModelRevoluteUnaligned(axis), placement, name);
+      else if (kind == 'P' && axis == Vector3d::UnitX())
+        id = model.addJoint(p, pinocchio::JointModelPX(), placement, name);
+      else if (kind == 'P' && axis == Vector3d::UnitY())
+        id = model.addJoint(p, pinocchio::JointModelPY(), placement, name);
+      else if (kind == 'P' && axis == Vector3d::UnitZ())
+        id = model.addJoint(p, pinocchio::JointModelPZ(), placement, name);
+      else if (kind == 'P')
+        id = model.addJoint(p, pinocchio::JointModelPrismaticUnaligned(axis), placement, name);
+      else
+        throw std::runtime_error("URDF helper: joint " + name + ": unknown kind");
+      const pinocchio::Inertia body(
+        x[15], Vector3d(x[16], x[17], x[18]),
+        pinocchio::Symmetric3(x[19], x[20], x[21], x[22], x[23], x[24]));
+      model.appendBodyToJoint(id, body, pinocchio::SE3::Identity());
+    }
+    else if (tag == "check")
+      checks.push_back({});
+    if (tag == "check")
+    {
+      double v;
+      while (ls >> v)
+        checks.back().push_back(v);
+    }
+  }
+  if (!named || !gravity || model.nv == 0)
+    throw std::runtime_error("URDF helper: incomplete output");
+  return model;
+}
+
+// Runs the helper on the URDF and returns its standard output.
+std::string run_urdf_helper(const std::string & helper, const std::string & urdf, const std::string & last)
+{
+  const std::string cmd = "'" + helper + "' '" + urdf + "' '" + last + "'";
+  FILE * f = popen(cmd.c_str(), "r");
+  if (!f)
+    throw std::runtime_error("cannot run " + cmd);
+  std::string text;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
+    text.append(buf, n);
+  if (pclose(f) != 0)
+    throw std::runtime_error(cmd + " failed");
+  return text;
+}
+
 // ---------------------------------------------------------------------------------
 // The states and dyngen's values
 
@@ -164,7 +280,8 @@ struct State
   VectorXd x_rnea, x_nle, x_aba;
 };
 
-std::vector<State> read_states(const std::string & path)
+// N, the number of joints, is the number of columns q1, q2, ... in the header.
+std::vector<State> read_states(const std::string & path, int & n_joints)
 {
   std::ifstream in(path);
   if (!in)
@@ -199,6 +316,15 @@ std::vector<State> read_states(const std::string & path)
     }
     return it->second;
   };
+  int n = 0;
+  while (column.count("q" + std::to_string(n + 1)))
+    ++n;
+  if (n == 0 || n > 9)
+  {
+    std::cerr << path << ": " << n << " joints (columns q1, q2, ...): expected 1 to 9\n";
+    std::exit(2);
+  }
+  n_joints = n;
   std::vector<State> states;
   while (std::getline(in, line))
   {
@@ -213,17 +339,17 @@ std::vector<State> read_states(const std::string & path)
                 << "\n";
       std::exit(2);
     }
-    // NAME1..NAME6, and NAME11, NAME12, ..., NAME66 (row-major).
+    // NAME1..NAMEN, and NAME11, NAME12, ..., NAMENN (row-major; N <= 9).
     auto vec = [&](const std::string & name) {
-      VectorXd x(6);
-      for (int i = 0; i < 6; ++i)
+      VectorXd x(n);
+      for (int i = 0; i < n; ++i)
         x[i] = v[at(name + std::to_string(i + 1))];
       return x;
     };
     auto mat = [&](const std::string & name) {
-      MatrixXd x(6, 6);
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j)
+      MatrixXd x(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
           x(i, j) = v[at(name + std::to_string(i + 1) + std::to_string(j + 1))];
       return x;
     };
@@ -241,11 +367,11 @@ std::vector<State> read_states(const std::string & path)
     s.dqdd_dv = mat("dqdd_dqd");
     s.minv = mat("Minv");
     s.dg_dq = mat("dg_dq");
-    s.x_rnea.resize(18);
+    s.x_rnea.resize(3 * n);
     s.x_rnea << s.q, s.v, s.a;
-    s.x_nle.resize(12);
+    s.x_nle.resize(2 * n);
     s.x_nle << s.q, s.v;
-    s.x_aba.resize(18);
+    s.x_aba.resize(3 * n);
     s.x_aba << s.q, s.v, s.tau;
     states.push_back(s);
   }
@@ -265,11 +391,12 @@ MatrixXd symmetric(const MatrixXd & upper)
   return m;
 }
 
-// The k-th 6 x 6 block of a generated output vector (row-major, as the generators pack
+// The k-th n x n block of a generated output vector (row-major, as the generators pack
 // their matrices).
-MatrixXd block_rm(const VectorXd & y, int k)
+MatrixXd block_rm(const VectorXd & y, int k, int n)
 {
-  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(y.data() + 36 * k);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+    y.data() + n * n * k, n, n);
 }
 
 constexpr double kTolerance = 1e-9;
@@ -385,7 +512,7 @@ struct CodeGenNLE : CGBase
   }
 };
 
-// computeGeneralizedGravityDerivatives(q): dg/dq, 36 entries row-major; likewise no
+// computeGeneralizedGravityDerivatives(q): dg/dq, N x N entries row-major; likewise no
 // generator in the wheel.
 struct CodeGenGravityDerivatives : CGBase
 {
@@ -503,12 +630,15 @@ int main(int argc, char ** argv)
 {
   if (argc < 2)
   {
-    std::cerr << "usage: " << argv[0] << " STATES.csv [--quick] [--csv OUT.csv] [--no-codegen]\n";
+    std::cerr << "usage: " << argv[0]
+              << " STATES.csv [--robot stanford | --robot panda --urdf PATH [--last-joint NAME]]"
+                 " [--quick] [--csv OUT.csv] [--no-codegen]\n";
     return 2;
   }
   Config cfg;
   std::string csv_out;
   bool codegen = true;
+  std::string robot = "stanford", urdf, last_joint = "panda_joint7";
   if (const char * e = std::getenv("DYNGEN_BENCH_QUICK"))
     cfg.quick = *e && std::string(e) != "0";
   for (int i = 2; i < argc; ++i)
@@ -520,6 +650,28 @@ int main(int argc, char ** argv)
       csv_out = argv[++i];
     else if (a == "--no-codegen")
       codegen = false;
+    else if (a == "--robot" && i + 1 < argc)
+      robot = argv[++i];
+    else if (a == "--urdf" && i + 1 < argc)
+      urdf = argv[++i];
+    else if (a == "--last-joint" && i + 1 < argc)
+      last_joint = argv[++i];
+    else
+    {
+      std::cerr << "unknown argument " << a << "\n";
+      return 2;
+    }
+  }
+  std::transform(robot.begin(), robot.end(), robot.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (robot != "stanford" && robot != "panda")
+  {
+    std::cerr << "--robot: stanford or panda, not " << robot << "\n";
+    return 2;
+  }
+  if (robot == "panda" && urdf.empty())
+  {
+    std::cerr << "--robot panda needs --urdf PATH (tests/data/urdf/panda.urdf)\n";
+    return 2;
   }
   if (cfg.quick)
   {
@@ -528,11 +680,75 @@ int main(int argc, char ** argv)
     cfg.batches = 21;
   }
 
-  const std::vector<State> states = read_states(argv[1]);
-  const pinocchio::Model model = stanford_model();
+  int n = 0;
+  const std::vector<State> states = read_states(argv[1], n);
+  // The robot's name in the CSV: dyngen's (robots::Stanford, robots::PandaUrdf), so
+  // compare.py joins the two sides on it.
+  const std::string robot_csv = robot == "panda" ? "PandaUrdf" : "Stanford";
+  pinocchio::Model model;
+  std::vector<std::vector<double>> urdf_checks;
+  if (robot == "panda")
+  {
+    std::string helper;
+    if (const char * e = std::getenv("DYNGEN_PIN_URDF_HELPER"))
+      helper = e;
+    else
+    {
+      const std::string self = argv[0];
+      const std::size_t slash = self.rfind('/');
+      helper = (slash == std::string::npos ? std::string(".") : self.substr(0, slash)) + "/pinocchio_urdf_model";
+    }
+    try
+    {
+      model = urdf_model(run_urdf_helper(helper, urdf, last_joint), urdf_checks);
+    }
+    catch (const std::exception & e)
+    {
+      std::cerr << e.what() << "\n";
+      return 2;
+    }
+    // library names: cg_<fn>_eval_<model.name> (CodeGenBase appends the model's name)
+    model.name = "panda";
+  }
+  else
+    model = stanford_model();
+  if (model.nv != n || model.nq != n)
+  {
+    std::cerr << argv[1] << " has " << n << " joints, the " << robot << " model " << model.nv << "\n";
+    return 2;
+  }
   pinocchio::Data data(model);
-  std::cout << "# Pinocchio " << PINOCCHIO_VERSION << " vs dyngen: Stanford arm (RTB parameters), "
-            << states.size() << " states from " << argv[1] << "\n\n";
+  if (robot == "panda")
+  {
+    std::cout << "# Pinocchio " << PINOCCHIO_VERSION << " vs dyngen: Franka Panda from " << urdf
+              << " (pinocchio::urdf::buildModel + buildReducedModel up to " << last_joint << ", "
+              << n << " joints; dyngen: robots::PandaUrdf), " << states.size() << " states from "
+              << argv[1] << "\n\n";
+    // The rebuilt model against the parsed one (the helper's rnea on three states).
+    double e = 0;
+    for (const std::vector<double> & c : urdf_checks)
+    {
+      if (c.size() != static_cast<std::size_t>(4 * n))
+      {
+        std::cerr << "URDF helper: a check line has " << c.size() << " numbers\n";
+        return 2;
+      }
+      const Eigen::Map<const VectorXd> q(c.data(), n), v(c.data() + n, n), a(c.data() + 2 * n, n),
+        tau(c.data() + 3 * n, n);
+      pinocchio::rnea(model, data, q, v, a);
+      e = std::max(e, rel_err(data.tau, tau));
+    }
+    std::cout << "Rebuilt model vs the parsed one (rnea on " << urdf_checks.size()
+              << " states, max relative difference): " << e << "\n\n";
+    if (urdf_checks.empty() || !(e <= 1e-12))
+    {
+      std::cout << "FAILED: the rebuilt URDF model differs from the parsed one; nothing timed.\n";
+      return 1;
+    }
+  }
+  else
+    std::cout << "# Pinocchio " << PINOCCHIO_VERSION << " vs dyngen: Stanford arm (RTB parameters), "
+              << states.size() << " states from " << argv[1] << "\n\n";
   std::cout << "mode: " << (cfg.quick ? "quick" : "full") << " (" << cfg.batches << " batches of ~"
             << cfg.batch_s * 1e3 << " ms after a " << cfg.warmup_s * 1e3 << " ms warm-up)\n\n";
 
@@ -710,9 +926,9 @@ int main(int argc, char ** argv)
         cg_crba.evalFunction(s.q);
         c_crba = std::max(c_crba, rel_err(symmetric(cg_crba.M), s.m));
         cg_crba.call_raw(s.q.data());
-        MatrixXd m_raw = MatrixXd::Zero(6, 6);
-        for (int i = 0, k = 0; i < 6; ++i)
-          for (int j = i; j < 6; ++j)
+        MatrixXd m_raw = MatrixXd::Zero(n, n);
+        for (int i = 0, k = 0; i < n; ++i)
+          for (int j = i; j < n; ++j)
             m_raw(i, j) = cg_crba.out[k++];
         c_crba = std::max(c_crba, rel_err(symmetric(m_raw), s.m));
         cg_g.evalFunction(s.q);
@@ -728,21 +944,21 @@ int main(int argc, char ** argv)
         c_drnea = std::max({c_drnea, rel_err(cg_drnea.rnea_dq(), s.dtau_dq),
                             rel_err(cg_drnea.rnea_dv(), s.dtau_dv),
                             rel_err(symmetric(cg_drnea.rnea_da()), s.m),
-                            rel_err(block_rm(cg_drnea.out, 0), s.dtau_dq),
-                            rel_err(block_rm(cg_drnea.out, 1), s.dtau_dv),
-                            rel_err(symmetric(block_rm(cg_drnea.out, 2)), s.m)});
+                            rel_err(block_rm(cg_drnea.out, 0, n), s.dtau_dq),
+                            rel_err(block_rm(cg_drnea.out, 1, n), s.dtau_dv),
+                            rel_err(symmetric(block_rm(cg_drnea.out, 2, n)), s.m)});
         cg_daba.evalFunction(s.q, s.v, s.tau);
         cg_daba.call_raw(s.x_aba.data());
         c_daba = std::max({c_daba, rel_err(cg_daba.aba_dq(), s.dqdd_dq),
                            rel_err(cg_daba.aba_dv(), s.dqdd_dv),
                            rel_err(symmetric(cg_daba.aba_dtau()), s.minv),
-                           rel_err(block_rm(cg_daba.out, 0), s.dqdd_dq),
-                           rel_err(block_rm(cg_daba.out, 1), s.dqdd_dv),
-                           rel_err(symmetric(block_rm(cg_daba.out, 2)), s.minv)});
+                           rel_err(block_rm(cg_daba.out, 0, n), s.dqdd_dq),
+                           rel_err(block_rm(cg_daba.out, 1, n), s.dqdd_dv),
+                           rel_err(symmetric(block_rm(cg_daba.out, 2, n)), s.minv)});
         cg_dg.evalFunction(s.q);
         cg_dg.call_raw(s.q.data());
-        c_dg = std::max({c_dg, rel_err(block_rm(cg_dg.y(), 0), s.dg_dq),
-                         rel_err(block_rm(cg_dg.out, 0), s.dg_dq)});
+        c_dg = std::max({c_dg, rel_err(block_rm(cg_dg.y(), 0, n), s.dg_dq),
+                         rel_err(block_rm(cg_dg.out, 0, n), s.dg_dq)});
       }
       std::cout << "  agreement with dyngen: rnea " << c_rnea << ", crba " << c_crba << ", gravity " << c_g
                 << ", nle " << c_nle << ",\n"
@@ -778,7 +994,7 @@ int main(int argc, char ** argv)
                                    escape(cg_crba.M.data());
                                  }),
                          c_crba});
-      results.push_back({"mass_matrix", "pinocchio_codegen_raw", "generated crba_forward_zero (21 entries)",
+      results.push_back({"mass_matrix", "pinocchio_codegen_raw", "generated crba_forward_zero (" + std::to_string(n * (n + 1) / 2) + " entries)",
                          time_fn(cfg, states,
                                  [&](const State & s) {
                                    cg_crba.call_raw(s.q.data());
@@ -823,7 +1039,7 @@ int main(int argc, char ** argv)
                                  }),
                          c_drnea});
       results.push_back({"inverse_dynamics_derivatives", "pinocchio_codegen_raw",
-                         "generated partial_rnea_forward_zero (108 entries)",
+                         "generated partial_rnea_forward_zero (" + std::to_string(3 * n * n) + " entries)",
                          time_fn(cfg, states,
                                  [&](const State & s) {
                                    cg_drnea.call_raw(s.x_rnea.data());
@@ -841,7 +1057,7 @@ int main(int argc, char ** argv)
                                  }),
                          c_daba});
       results.push_back({"forward_dynamics_derivatives", "pinocchio_codegen_raw",
-                         "generated partial_aba_forward_zero (108 entries)",
+                         "generated partial_aba_forward_zero (" + std::to_string(3 * n * n) + " entries)",
                          time_fn(cfg, states,
                                  [&](const State & s) {
                                    cg_daba.call_raw(s.x_aba.data());
@@ -893,7 +1109,7 @@ int main(int argc, char ** argv)
     out << "robot,function,implementation,median_ns,min_ns,what\n";
     for (const Result & r : results)
     {
-      std::snprintf(buf, sizeof buf, "Stanford,%s,%s,%.3f,%.3f,\"%s\"\n", r.function.c_str(),
+      std::snprintf(buf, sizeof buf, "%s,%s,%s,%.3f,%.3f,\"%s\"\n", robot_csv.c_str(), r.function.c_str(),
                     r.implementation.c_str(), r.t.median_ns, r.t.min_ns, r.what.c_str());
       out << buf;
     }
