@@ -23,8 +23,8 @@
 // the library (Pinocchio 4.1's parsers fill a ::pinocchio::parsers::Model and the
 // header copies it into the caller's model), so the caller's Model layout must be the
 // library's. The library is compiled for generic x86-64; a caller compiled with
-// -march=native (AVX: Eigen's 32-byte alignment) has another layout and crashes in
-// that copy. This program is compiled with the wheel's flags (no -march); the timing
+// -march=native crashed in that copy (segmentation fault in Model::operator=; likely
+// another layout through Eigen's alignment, 32 bytes with AVX). This program is compiled with the wheel's flags (no -march); the timing
 // program, compiled with -march=native, rebuilds the same joints and bodies from this
 // text (exactly: %.17g) and checks its rnea against the `check` lines.
 
