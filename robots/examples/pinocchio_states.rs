@@ -81,7 +81,10 @@ fn states<R: Derivatives<N, K>, const N: usize, const K: usize>(
     params: &R::Params,
     stroke: (f64, f64),
 ) -> String {
-    assert!(N <= 9, "the NAME{{i}}{{j}} column names are ambiguous for N >= 10");
+    assert!(
+        N <= 9,
+        "the NAME{{i}}{{j}} column names are ambiguous for N >= 10"
+    );
     let model = R::model(params);
     let a = R::coefficients(params);
     let kinds: Vec<JointKind> = model.links.iter().map(|l| l.kind).collect();
