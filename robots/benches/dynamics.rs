@@ -62,10 +62,13 @@ const RING: usize = 64;
 // `tests/tests/constant_angles.rs` (`robots` cannot depend on the tests' crate).
 #[path = "../../tests/src/constant_angle_arms.rs"]
 mod constant_angle_arms;
+#[path = "support/states.rs"]
+mod states;
 use constant_angle_arms::{
     Mod4, Mod4Params, Odd5, Odd5Inertia, Odd5InertiaParams, Odd5Params, Odd5Right, Odd5RightParams,
     Seven, SevenParams,
 };
+use states::{Rng, SEED};
 
 /// Illustrative inertial values by parameter name, for the arms above whose inertia is
 /// symbolic: 1.5 kg links, centres of mass a few cm off the joint, inertia tensors
@@ -93,9 +96,6 @@ fn plausible(names: &[&str]) -> Vec<f64> {
         })
         .collect()
 }
-
-/// The ring's seed; `examples/pinocchio_states.rs` uses the same.
-const SEED: u64 = 0x5EED_BE9C;
 
 fn main() {
     let cfg = Config::from_env_and_args();
@@ -352,22 +352,6 @@ fn time<S, O>(cfg: &Config, ring: &[S; RING], mut f: impl FnMut(&S) -> O) -> Tim
 // ---------------------------------------------------------------------------------
 // States
 
-/// SplitMix64, the generator of the tests (`dyngen_tests::Rng`).
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 /// One state (q, q̇, q̈).
 #[derive(Clone, Copy)]
 struct State<const N: usize> {
@@ -376,18 +360,12 @@ struct State<const N: usize> {
     qdd: SVector<f64, N>,
 }
 
-/// The ring: revolute angles in [−π, π), prismatic strokes in `stroke`, rates and
-/// accelerations in [−2, 2); per state q, then q̇, then q̈ (the order of
-/// `dyngen_tests::random_state`). Keep in sync with `examples/pinocchio_states.rs`.
+/// The ring: [`Rng::state`] `RING` times from [`SEED`] (`examples/pinocchio_states.rs`
+/// draws the same states).
 fn ring<const N: usize>(kinds: &[JointKind], stroke: (f64, f64)) -> [State<N>; RING] {
     let mut rng = Rng(SEED);
     std::array::from_fn(|_| {
-        let q = SVector::<f64, N>::from_fn(|i, _| match kinds[i] {
-            JointKind::Revolute => rng.range(-std::f64::consts::PI, std::f64::consts::PI),
-            JointKind::Prismatic => rng.range(stroke.0, stroke.1),
-        });
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let qdd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let [q, qd, qdd] = rng.state::<N>(kinds, stroke);
         State { q, qd, qdd }
     })
 }

@@ -24,29 +24,17 @@
 //! none): Jm = 0, G = 1, B = 0, Tc = [0, 0]. Numbers are written in Rust's shortest
 //! round-trip form, so they read back exactly; the output is the same on every run.
 
-use dyngen::nalgebra::{SMatrix, SVector};
+use dyngen::nalgebra::SMatrix;
 use dyngen::{Dynamics, JointKind};
 use robots::{anthropomorphic, curved_wrist, cylindrical, planar2r, scara};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt::Write as _;
 
+#[path = "../benches/support/states.rs"]
+mod states;
+use states::Rng;
+
 const STATES: usize = 50;
-
-/// SplitMix64, as in `benches/dynamics.rs` and the tests.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
 
 /// One DH row in the toolbox's form (see the module comment).
 struct Row {
@@ -239,17 +227,19 @@ fn write<R: Dynamics<N, K>, const N: usize, const K: usize>(
         out.push_str(if i + 1 < N { ",\n" } else { "\n" });
     }
     out.push_str(" ],\n \"states\": [\n");
+    let kinds: Vec<JointKind> = table
+        .iter()
+        .map(|r| {
+            if r.prismatic {
+                JointKind::Prismatic
+            } else {
+                JointKind::Revolute
+            }
+        })
+        .collect();
     let mut rng = Rng(seed);
     for s in 0..STATES {
-        let q = SVector::<f64, N>::from_fn(|i, _| {
-            if table[i].prismatic {
-                rng.range(stroke.0, stroke.1)
-            } else {
-                rng.range(-PI, PI)
-            }
-        });
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let qdd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let [q, qd, qdd] = rng.state::<N>(&kinds, stroke);
         out.push_str("  {\"q\": ");
         list(&mut out, q.iter().copied());
         out.push_str(", \"qd\": ");

@@ -42,14 +42,16 @@
 //! joints in the robot's stroke (Stanford's joint 3: [0.3, 1.3) m; the Panda has none),
 //! rates and accelerations in [−2, 2).
 
-use dyngen::nalgebra::SVector;
 use dyngen::{Derivatives, JointKind};
 use robots::stanford::{rtb_params, Stanford};
 use robots::{PandaUrdf, PandaUrdfParams};
 use std::fmt::Write as _;
 
-/// The seed and size of `benches/dynamics.rs`'s ring; keep in sync with it.
-const SEED: u64 = 0x5EED_BE9C;
+#[path = "../benches/support/states.rs"]
+mod states;
+use states::{Rng, SEED};
+
+/// The size of `benches/dynamics.rs`'s ring (its seed and generator are shared).
 const STATES: usize = 64;
 /// The prismatic strokes `benches/dynamics.rs` gives these robots; keep in sync.
 const STANFORD_STROKE: (f64, f64) = (0.3, 1.3);
@@ -59,22 +61,6 @@ const PANDA_URDF_STROKE: (f64, f64) = (0.0, 0.0);
 const MATRICES: [&str; 7] = [
     "M", "dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd", "Minv", "dg_dq",
 ];
-
-/// SplitMix64, as in `benches/dynamics.rs` and the tests.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
 
 /// The CSV text (header and `STATES` lines) for robot `R`.
 fn states<R: Derivatives<N, K>, const N: usize, const K: usize>(
@@ -105,12 +91,7 @@ fn states<R: Derivatives<N, K>, const N: usize, const K: usize>(
 
     let mut rng = Rng(SEED);
     for _ in 0..STATES {
-        let q = SVector::<f64, N>::from_fn(|i, _| match kinds[i] {
-            JointKind::Revolute => rng.range(-std::f64::consts::PI, std::f64::consts::PI),
-            JointKind::Prismatic => rng.range(stroke.0, stroke.1),
-        });
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let qdd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let [q, qd, qdd] = rng.state::<N>(&kinds, stroke);
         let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
         let g = R::gravity(&q, &a);
         let c = R::coriolis_vector(&q, &qd, &a);
