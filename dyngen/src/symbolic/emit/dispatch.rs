@@ -53,9 +53,9 @@ pub(super) fn worth_dispatching(body: &TokenStream) -> bool {
 /// its multiply–adds and sin/cos from a `cpu: C` value (`dyngen::cpu`); `name` runs it
 /// through `dyngen::cpu::dispatch` where the body is [`worth_dispatching`] (or
 /// `copy` says otherwise: `Some(true)` where it calls a function that is, or belongs
-/// to a group that is; `Some(false)` where its group is not), so with `AvxFma` inside a function compiled
-/// for AVX2 and FMA when the build's target lacks them, `T` is `f64` and the CPU has
-/// them, and with `Baseline` otherwise. Returns the tokens and
+/// to a group that is; `Some(false)` where its group is not), so with `AvxFma` inside
+/// a function compiled for AVX2 and FMA when the build's target lacks them, `T` is
+/// `f64` and the CPU has them, and with `Baseline` otherwise. Returns the tokens and
 /// whether there is such a copy.
 pub(super) fn dispatched(
     model: &Ident,

@@ -122,15 +122,19 @@ impl Pattern {
                 x[i * n + c] = l[i * n + c] || (c + 1..i).any(|k| l[i * n + k] && x[k * n + c]);
             }
         }
-        let xs = |k: usize, c: usize| k == c || (k > c && x[k * n + c]);
-        let mut inv = vec![false; n * n];
+        let mut p = Pattern {
+            n,
+            l,
+            x,
+            inv: vec![false; n * n],
+        };
         for i in 0..n {
             for j in 0..n {
                 // Σ_{k ≥ max(i, j)} X_ki X_kj / d_k.
-                inv[i * n + j] = (i.max(j)..n).any(|k| xs(k, i) && xs(k, j));
+                p.inv[i * n + j] = (i.max(j)..n).any(|k| p.x(k, i) && p.x(k, j));
             }
         }
-        Pattern { n, l, x, inv }
+        p
     }
 
     /// Whether L_ij (i > j) can be nonzero.
@@ -138,6 +142,7 @@ impl Pattern {
         self.l[i * self.n + j]
     }
 
+    /// Whether (L⁻¹)_kc can be nonzero, its unit diagonal included.
     fn x(&self, k: usize, c: usize) -> bool {
         k == c || (k > c && self.x[k * self.n + c])
     }
