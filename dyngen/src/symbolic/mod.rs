@@ -8,6 +8,7 @@
 //! → [`emit`] (straight-line Rust; [`readable`] and [`text`] write the formulas for
 //! people). All Symbolica work runs inside [`session::with_symbolica`].
 
+mod budget;
 pub mod emit;
 pub mod kinematics;
 pub mod lagrange;
@@ -20,7 +21,10 @@ pub mod ring;
 pub mod session;
 pub mod setup;
 pub mod text;
+mod verify;
 pub use crate::syntax::spec;
+use budget::check;
+pub use budget::Budget;
 
 use crate::model::JointKind;
 use ring::{Layout, Poly};
@@ -36,6 +40,9 @@ pub enum DeriveError {
     TooLarge(String),
     /// The Symbolica session could not run.
     Session(String),
+    /// What the derivation would emit disagrees with [`crate::numeric`] on the same
+    /// robot (the build-time check): no code is emitted.
+    Unverified(String),
 }
 
 impl std::fmt::Display for DeriveError {
@@ -44,6 +51,7 @@ impl std::fmt::Display for DeriveError {
             DeriveError::Invalid(m) => write!(f, "invalid model: {m}"),
             DeriveError::TooLarge(m) => write!(f, "derivation stopped: {m}"),
             DeriveError::Session(m) => write!(f, "{m}"),
+            DeriveError::Unverified(m) => write!(f, "the build-time check failed: {m}"),
         }
     }
 }
@@ -192,55 +200,23 @@ fn plain(p: &Poly) -> Result<PolyData, DeriveError> {
     Ok(PolyData { terms })
 }
 
-/// Limits that keep a derivation bounded. The input sets them with
-/// `budget: { terms: N, coefficients: N, seconds: S }`; the defaults pass every robot in
-/// `robots` with a wide margin.
-#[derive(Clone, Copy, Debug)]
-pub struct Budget {
-    /// Most terms any single polynomial (T, an entry of M, C, c or τ) may have.
-    pub max_terms: usize,
-    /// Most dynamic coefficients.
-    pub max_coefficients: usize,
-    /// Most seconds the derivation itself may take (waiting for the lock not counted).
-    /// Checked between steps; a single step that runs on is stopped a little later
-    /// (5 s or a tenth of the budget, whichever is more) by [`session`]'s watchdog.
-    pub max_seconds: f64,
-}
-
-impl Default for Budget {
-    fn default() -> Self {
-        Budget {
-            max_terms: 2_000_000,
-            max_coefficients: 4096,
-            max_seconds: 120.0,
-        }
-    }
-}
-
-thread_local! {
-    /// On the worker thread: when the running derivation started, and where [`check`]
-    /// reports the last step it passed (read by [`derive`] when the watchdog fires).
-    static RUNNING: std::cell::RefCell<Option<(std::time::Instant, std::sync::Arc<std::sync::Mutex<String>>)>> =
-        const { std::cell::RefCell::new(None) };
-}
-
 /// Derives the model, serialised through [`session::with_symbolica_for`] and bounded
 /// by `budget`.
 pub fn derive(spec: &RobotSpec, budget: Budget) -> Result<Derivation, DeriveError> {
     use std::time::Duration;
-    let spec = spec.clone();
+    let owned = spec.clone();
     let progress = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
     let report = progress.clone();
     let limit = Duration::try_from_secs_f64(budget.max_seconds).unwrap_or(Duration::MAX);
     let backstop = limit.saturating_add(Duration::from_secs(5).max(limit / 10));
     let out = session::with_symbolica_for(
         move || {
-            RUNNING.with(|r| *r.borrow_mut() = Some((std::time::Instant::now(), report)));
-            derive_unlocked(&spec, budget)
+            budget::RUNNING.with(|r| *r.borrow_mut() = Some((std::time::Instant::now(), report)));
+            derive_unlocked(&owned, budget)
         },
         Some(backstop),
     );
-    match out {
+    let out = match out {
         Ok(result) => result,
         Err(session::SessionError::OutOfTime(_)) => {
             let last = progress.lock().map(|s| s.clone()).unwrap_or_default();
@@ -252,44 +228,16 @@ pub fn derive(spec: &RobotSpec, budget: Budget) -> Result<Derivation, DeriveErro
                 } else {
                     format!("in the step after {last}")
                 },
-                TIME_HINT
+                budget::TIME_HINT
             )))
         }
         Err(e) => Err(DeriveError::Session(e.to_string())),
-    }
-}
-
-const TIME_HINT: &str = "simplify the model (fewer symbolic parameters, numeric values where \
-                         known) or raise `budget: { seconds: N }`, and make sure the macro is \
-                         built optimised (`[profile.dev.build-override] opt-level = 3`)";
-
-/// Stops the derivation when `p` (named `what`) has more terms than the budget allows
-/// or the time budget has run out; records `what` as the last step passed.
-fn check(what: &str, p: &Poly, budget: &Budget) -> Result<(), DeriveError> {
-    let terms = p.nterms();
-    let elapsed = RUNNING.with(|r| {
-        r.borrow().as_ref().map(|(start, progress)| {
-            if let Ok(mut s) = progress.lock() {
-                *s = format!("{what} ({terms} terms)");
-            }
-            start.elapsed()
-        })
-    });
-    if terms > budget.max_terms {
-        return Err(DeriveError::TooLarge(format!(
-            "{what} has {terms} terms, over the budget of {} terms; simplify the model \
-             (fewer symbolic parameters, numeric values where known) or raise \
-             `budget: {{ terms: N }}`",
-            budget.max_terms
-        )));
-    }
-    if elapsed.is_some_and(|t| t.as_secs_f64() >= budget.max_seconds) {
-        return Err(DeriveError::TooLarge(format!(
-            "the time budget of {} s ran out at {what} ({terms} terms); {TIME_HINT}",
-            budget.max_seconds
-        )));
-    }
-    Ok(())
+    };
+    // A derivation that outgrew its budget says which constant angles made it large.
+    out.map_err(|e| match e {
+        DeriveError::TooLarge(m) => DeriveError::TooLarge(m + budget::snap_advice(spec).as_str()),
+        e => e,
+    })
 }
 
 /// The derivation itself, as the list of its steps. Must run inside the Symbolica
@@ -328,7 +276,7 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         &lap,
     )?;
     let all = |v: &[Poly]| v.iter().map(plain).collect::<Result<Vec<_>, _>>();
-    Ok(Derivation {
+    let derivation = Derivation {
         spec: spec.clone(),
         kinds: l.kinds.clone(),
         params: spec.parameters(),
@@ -345,7 +293,10 @@ fn derive_unlocked(spec: &RobotSpec, budget: Budget) -> Result<Derivation, Deriv
         k_dynamics,
         seconds: start.elapsed().as_secs_f64(),
         programs,
-    })
+    };
+    verify::verify(&derivation)?;
+    lap("build-time check");
+    Ok(derivation)
 }
 
 /// The terms of the Lagrangian formulation in the model's parameters (stage 1).

@@ -23,7 +23,7 @@
 //! contribute nothing and are cut. The forward pass (ω, ω̇, v̇) is the textbook one.
 
 use super::optimize::{Instr, Op, Program, Slot};
-use super::ring::{ratio_of, Layout, Poly};
+use super::ring::{magnitude, ratio_of, Layout, Poly};
 use super::setup::{JointPolys, Setup};
 use super::spec::Ratio;
 use crate::model::{Convention, JointKind};
@@ -1514,8 +1514,12 @@ fn rotor_torque(ne: &mut Ne, j: &JointPolys, qdd: &G) -> G {
     }
 }
 
+/// How much smaller than its row's largest entry a pivot may be (threshold pivoting).
+const PIVOT_THRESHOLD: f64 = 0.1;
+
 /// Pivot monomials and L on them: Gauss–Jordan on the rows a_k = Σ_ν A_kν ν, choosing
-/// per row the admissible monomial of lowest degree (then lowest parameter index).
+/// per row, among the entries at least [`PIVOT_THRESHOLD`] of its largest, the monomial
+/// of lowest degree (then lowest parameter index).
 fn choose_pivots(
     l: &Layout,
     coefficients: &[Poly],
@@ -1569,7 +1573,15 @@ fn choose_pivots(
                 sub_scaled(&mut rhs, prhs, &c);
             }
         }
-        let col = row.keys().min_by_key(|m| key(m))?.clone();
+        // Threshold pivoting: the lowest key among the entries within a factor
+        // PIVOT_THRESHOLD of the row's largest, so that A_P⁻¹ stays of the size of A.
+        let largest = row.values().map(magnitude).fold(0.0, f64::max);
+        let col = row
+            .iter()
+            .filter(|(_, v)| magnitude(v) >= PIVOT_THRESHOLD * largest)
+            .map(|(m, _)| m)
+            .min_by_key(|m| key(m))?
+            .clone();
         let inv = Q.inv(&row[&col]);
         for v in row.values_mut() {
             *v = Q.mul(&*v, &inv);

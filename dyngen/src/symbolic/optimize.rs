@@ -70,6 +70,35 @@ pub struct Counts {
 }
 
 impl Program {
+    /// The outputs at `vars` (the stage-2 variables by layout index), in `f64`, in the
+    /// order of the instructions.
+    pub fn eval(&self, vars: &[f64]) -> Vec<f64> {
+        let mut temps = vec![0.0; self.temps];
+        let mut outs = vec![0.0; self.outputs];
+        for ins in &self.instrs {
+            let read = |s: &Slot, temps: &[f64], outs: &[f64]| match s {
+                Slot::Var(v) => vars[*v],
+                Slot::Const(c) => *c,
+                Slot::Temp(i) => temps[*i],
+                Slot::Out(i) => outs[*i],
+            };
+            let x = match &ins.op {
+                Op::Add(v) => v.iter().map(|s| read(s, &temps, &outs)).sum(),
+                Op::Mul(v) => v.iter().map(|s| read(s, &temps, &outs)).product(),
+                Op::Pow(s, e) => read(s, &temps, &outs).powi(*e as i32),
+                Op::Sub(a, b) => read(a, &temps, &outs) - read(b, &temps, &outs),
+                Op::Neg(s) => -read(s, &temps, &outs),
+                Op::Assign(s) => read(s, &temps, &outs),
+            };
+            match ins.out {
+                Slot::Temp(i) => temps[i] = x,
+                Slot::Out(i) => outs[i] = x,
+                Slot::Var(_) | Slot::Const(_) => {}
+            }
+        }
+        outs
+    }
+
     /// Multiplications plus additions: how programs are compared.
     pub fn size(&self) -> usize {
         let c = self.counts();
@@ -389,30 +418,7 @@ mod tests {
     use super::*;
 
     fn run(p: &Program, vars: &[f64]) -> Vec<f64> {
-        let mut temps = vec![0.0; p.temps];
-        let mut outs = vec![0.0; p.outputs];
-        let get = |s: &Slot, t: &[f64], o: &[f64]| match s {
-            Slot::Var(v) => vars[*v],
-            Slot::Const(c) => *c,
-            Slot::Temp(i) => t[*i],
-            Slot::Out(i) => o[*i],
-        };
-        for ins in &p.instrs {
-            let v = match &ins.op {
-                Op::Add(v) => v.iter().map(|s| get(s, &temps, &outs)).sum(),
-                Op::Mul(v) => v.iter().map(|s| get(s, &temps, &outs)).product(),
-                Op::Sub(a, b) => get(a, &temps, &outs) - get(b, &temps, &outs),
-                Op::Neg(a) => -get(a, &temps, &outs),
-                Op::Pow(b, e) => get(b, &temps, &outs).powi(*e as i32),
-                Op::Assign(a) => get(a, &temps, &outs),
-            };
-            match ins.out {
-                Slot::Temp(i) => temps[i] = v,
-                Slot::Out(i) => outs[i] = v,
-                _ => unreachable!(),
-            }
-        }
-        outs
+        p.eval(vars)
     }
 
     fn ins(out: Slot, op: Op) -> Instr {

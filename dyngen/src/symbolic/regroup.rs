@@ -7,10 +7,13 @@
 //! then by exponents) from the p_t themselves, each scaled to coprime integer
 //! coefficients with a positive leading term (or, where those integers would exceed
 //! 10⁶, as with the sines and cosines of constant angles, scaled to a leading
-//! coefficient 1). Each p_t is then an exact rational
-//! combination of the a_k, so every entry becomes linear in a.
+//! coefficient 1). Where p_t is all but a combination of the coefficients so far (its
+//! remainder under 10⁻² of it, as constant angles near right angles make), the remainder
+//! is the new coefficient instead, so that the basis stays well-conditioned in `f64`.
+//! Each p_t is then an exact rational combination of the a_k, so every entry becomes
+//! linear in a.
 
-use super::ring::{Layout, Poly};
+use super::ring::{magnitude, Layout, Poly};
 use super::DeriveError;
 use std::collections::{BTreeMap, HashMap};
 use symbolica::prelude::*;
@@ -52,6 +55,46 @@ fn axpy(y: &mut Sparse, f: &Rational, x: &Sparse) {
 fn short(r: &Rational) -> bool {
     let fits = |x: Integer| i128::try_from(x).is_ok_and(|v| v.unsigned_abs() <= 1_000_000);
     fits(r.numerator()) && fits(r.denominator())
+}
+
+/// How small the part of p_t that is new (its remainder after the coefficients so far)
+/// may be, relative to p_t (largest coefficients), before that remainder becomes the
+/// new coefficient instead of p_t: below it, a basis of p_t's would be ill-conditioned
+/// (constant angles a few 10⁻⁶ rad from a right angle make remainders of that size).
+const CONDITION: f64 = 1e-2;
+
+/// The scale that makes a new coefficient of `p` (as columns, and as the group's terms
+/// in Symbolica's order): coprime integers with a positive leading term, or, where those
+/// integers would exceed 10⁶ (the sines and cosines of constant angles), a leading
+/// coefficient 1.
+fn natural_scale(p: &Sparse, terms: &[(Vec<u16>, Rational)]) -> Rational {
+    let mut content = Q.zero();
+    for v in p.values() {
+        content = if Q.is_zero(&content) {
+            v.abs()
+        } else {
+            content.gcd(v)
+        };
+    }
+    // The leading term in Symbolica's own (deterministic) term order.
+    let lead = terms.last().map(|(_, c)| c.is_negative()).unwrap_or(false);
+    let scale = if lead { Q.neg(&content) } else { content };
+    if terms.iter().all(|(_, c)| short(&Q.div(c, &scale))) {
+        scale
+    } else {
+        terms.last().map_or(scale, |(_, c)| c.clone())
+    }
+}
+
+/// The pivot column of a new row: the first among the entries within a factor 10 of the
+/// largest (threshold pivoting). A tiny pivot would put its reciprocal into every row
+/// reduced by this one. The pivot changes no result (the coefficients and each p_t's
+/// combination of them are unique), only the size of the numbers on the way.
+fn pivot_of(x: &Sparse) -> usize {
+    let largest = x.values().map(magnitude).fold(0.0, f64::max);
+    x.iter()
+        .find(|(_, v)| magnitude(v) >= 0.1 * largest)
+        .map_or(0, |(k, _)| *k)
 }
 
 /// Finds the coefficients for `entries` (polynomials in the stage-1 layout whose
@@ -102,43 +145,50 @@ pub fn regroup(
                 lambdas.push((cexp, mu));
                 continue;
             }
-            // A new coefficient: p_t scaled to coprime integers, leading term positive.
             let k = coefficients.len();
             if k >= max_coefficients {
                 return Err(DeriveError::TooLarge(format!(
                     "more than {max_coefficients} dynamic coefficients"
                 )));
             }
-            let mut content = Q.zero();
-            for v in original.values() {
-                content = if Q.is_zero(&content) {
-                    v.abs()
-                } else {
-                    content.gcd(v)
-                };
-            }
-            // The leading term in Symbolica's own (deterministic) term order.
-            let lead = terms.last().map(|(_, c)| c.is_negative()).unwrap_or(false);
-            let mut scale = if lead { Q.neg(&content) } else { content };
-            // Coprime integers are long where the sines and cosines of constant angles
-            // enter: then the leading coefficient is 1 instead.
-            if !terms.iter().all(|(_, c)| short(&Q.div(c, &scale))) {
-                if let Some((_, c)) = terms.last() {
-                    scale = c.clone();
+            let largest = |v: &Sparse| v.values().map(magnitude).fold(0.0, f64::max);
+            let (def, combo, lam) = if largest(&x) >= CONDITION * largest(&original) {
+                // A new coefficient: p_t itself, so p_t = scale · a_k.
+                let scale = natural_scale(&original, &terms);
+                let mut def = l.zero();
+                for (pexp, coeff) in &terms {
+                    let mut e = vec![0u16; cfg];
+                    e.extend_from_slice(pexp);
+                    def.append_monomial(Q.div(coeff, &scale), &e);
                 }
-            }
-            let mut def = l.zero();
-            for (pexp, coeff) in &terms {
-                let mut e = vec![0u16; cfg];
-                e.extend_from_slice(pexp);
-                def.append_monomial(Q.div(coeff, &scale), &e);
-            }
+                // The new row is x = scale·a_k − Σ (mu as combo).
+                let mut combo: Sparse = BTreeMap::new();
+                combo.insert(k, scale.clone());
+                axpy(&mut combo, &Q.one(), &mu);
+                (def, combo, BTreeMap::from([(k, scale)]))
+            } else {
+                // p_t is all but a combination of the coefficients so far: what is new
+                // in it is the remainder x, and a_k = x / scale. Taking p_t would make
+                // x the difference of nearly equal coefficients, which f64 loses.
+                let scale = x
+                    .values()
+                    .max_by(|a, b| magnitude(a).total_cmp(&magnitude(b)))
+                    .cloned()
+                    .expect("nonzero");
+                let mut def = l.zero();
+                for (col, coeff) in &x {
+                    let mut e = vec![0u16; cfg];
+                    e.extend_from_slice(&col_exps[*col]);
+                    def.append_monomial(Q.div(coeff, &scale), &e);
+                }
+                // The new row is x = scale·a_k, and p_t = scale·a_k + mu.
+                let combo: Sparse = BTreeMap::from([(k, scale.clone())]);
+                let mut lam = mu;
+                lam.insert(k, scale);
+                (def, combo, lam)
+            };
             coefficients.push(def);
-            // p_t = scale · a_k; the new row is x = scale·a_k − Σ (mu as combo).
-            let mut combo: Sparse = BTreeMap::new();
-            combo.insert(k, scale.clone());
-            axpy(&mut combo, &Q.one(), &mu);
-            let pivot = *x.keys().next().expect("nonzero");
+            let pivot = pivot_of(&x);
             let inv = Q.inv(&x[&pivot]);
             let norm = |s: &Sparse| {
                 s.iter()
@@ -150,8 +200,6 @@ pub fn regroup(
                 vec: norm(&x),
                 combo: norm(&combo),
             });
-            let mut lam: Sparse = BTreeMap::new();
-            lam.insert(k, scale);
             lambdas.push((cexp, lam));
         }
         out.push(lambdas);
@@ -176,4 +224,88 @@ pub fn to_stage2(l2: &Layout, lambdas: &[(Vec<u16>, Sparse)]) -> Poly {
         }
     }
     p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::JointKind;
+    use crate::symbolic::session;
+
+    /// Symbolica allows one thread at a time: each test runs inside the session.
+    fn in_session(f: impl FnOnce() + Send + 'static) {
+        session::with_symbolica(f).expect("the Symbolica session");
+    }
+
+    /// One revolute joint, parameters x and y.
+    fn layout() -> Layout {
+        Layout::new(&[JointKind::Revolute], &["x".into(), "y".into()], &[], "t")
+    }
+
+    #[test]
+    fn natural_groups_are_the_terms_themselves() {
+        in_session(|| {
+            let l = layout();
+            let (x, y) = (l.var(l.tail), l.var(l.tail + 1));
+            // x + 2y and, on c1, 3x + 6y and y: a1 = x + 2y, a2 = y.
+            let c1 = l.var(l.c(0));
+            let two = l.rational(2, 1);
+            let e1 = &x + &(&two * &y);
+            let e2 = &(&(&e1 * &l.rational(3, 1)) * &c1) + &y;
+            let rg = regroup(&l, &[e1.clone(), e2], 10).unwrap();
+            assert_eq!(rg.coefficients, vec![e1, y]);
+            // e2's c1 group is 3 a1 (its constant group, y, is a2).
+            let on_c1: Vec<&Sparse> = rg.entries[1]
+                .iter()
+                .filter(|(c, _)| c[l.c(0)] == 1)
+                .map(|(_, lam)| lam)
+                .collect();
+            assert_eq!(on_c1, vec![&BTreeMap::from([(0, Rational::from(3))])]);
+        });
+    }
+
+    #[test]
+    fn a_nearly_dependent_term_gives_its_remainder() {
+        in_session(|| {
+            let l = layout();
+            let (x, y) = (l.var(l.tail), l.var(l.tail + 1));
+            let eps = l.rational(1, 1_000_000);
+            // x + εy (ε = 10⁻⁶), then x alone (on c1): x = ε (a1 − a2) with a2 = y, not a2 = x
+            // (which would need y = a1 − 10⁶ a2, a difference of nearly equal values).
+            let e1 = &x + &(&eps * &y);
+            let e2 = &x * &l.var(l.c(0));
+            let rg = regroup(&l, &[e1.clone(), e2], 10).unwrap();
+            // a1 in coprime integers: 10⁶ x + y.
+            let a1 = &e1 * &l.rational(1_000_000, 1);
+            assert_eq!(rg.coefficients, vec![a1, y]);
+            let (_, lam) = &rg.entries[1][0];
+            let want = BTreeMap::from([
+                (0, Rational::from((1, 1_000_000))),
+                (1, Q.neg(&Rational::from((1, 1_000_000)))),
+            ]);
+            assert_eq!(lam, &want);
+        });
+    }
+
+    #[test]
+    fn pivots_are_never_tiny() {
+        in_session(|| {
+            let x: Sparse = BTreeMap::from([
+                (0, Rational::from((1, 1_000_000))),
+                (3, Rational::from(-5)),
+                (7, Rational::from(2)),
+            ]);
+            assert_eq!(pivot_of(&x), 3);
+            let big = (0..300).fold(Rational::from(1), |acc, _| Q.mul(&acc, &Rational::from(10)));
+            let huge = Q.div(
+                &Q.add(&Q.mul(&big, &Rational::from(3)), &Rational::from(1)),
+                &Q.mul(&big, &Rational::from(7)),
+            );
+            assert!(
+                (magnitude(&huge) - 3.0 / 7.0).abs() < 1e-15,
+                "{}",
+                magnitude(&huge)
+            );
+        });
+    }
 }

@@ -177,6 +177,11 @@ impl Layout {
     }
 }
 
+/// |c| to about an ulp (∞ beyond 2⁷⁴): for comparing the sizes of exact coefficients.
+pub fn magnitude(c: &Rational) -> f64 {
+    c.to_f64().abs()
+}
+
 /// A coefficient as an `i128` [`Ratio`]: exact when numerator and denominator fit,
 /// else the nearest `f64` (exactly, as a dyadic fraction), which is what the emitted
 /// code computes with anyway. Exact rationals with long numerators and denominators

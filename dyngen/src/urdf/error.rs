@@ -120,6 +120,8 @@ pub enum UrdfError {
         mass: f64,
         /// The `<mass>` element's line.
         line: usize,
+        /// The chain link it is merged into, when it is off the chain.
+        merged_into: Option<String>,
     },
     /// A diagonal entry of `<inertia>` (`ixx`, `iyy`, `izz`) below zero.
     NegativeInertia {
@@ -131,6 +133,8 @@ pub enum UrdfError {
         value: f64,
         /// The `<inertia>` element's line.
         line: usize,
+        /// The chain link it is merged into, when it is off the chain.
+        merged_into: Option<String>,
     },
     /// `<axis xyz="0 0 0">`: a joint axis needs a direction.
     ZeroAxis {
@@ -389,14 +393,18 @@ impl fmt::Display for UrdfError {
                     }
                 }
             }
-            E::NegativeMass { link, mass, line } => {
-                write!(f, "line {line}: link {}: negative mass {mass}", Quoted(link))
+            E::NegativeMass { link, mass, line, merged_into } => {
+                write!(f, "line {line}: link {}: negative mass {mass}", Quoted(link))?;
+                off_chain(f, merged_into)
             }
-            E::NegativeInertia { link, entry, value, line } => write!(
-                f,
-                "line {line}: link {}: <inertia {entry}> is negative ({value}); a moment of inertia is at least 0",
-                Quoted(link)
-            ),
+            E::NegativeInertia { link, entry, value, line, merged_into } => {
+                write!(
+                    f,
+                    "line {line}: link {}: <inertia {entry}> is negative ({value}); a moment of inertia is at least 0",
+                    Quoted(link)
+                )?;
+                off_chain(f, merged_into)
+            }
             E::ZeroAxis { joint, line } => write!(
                 f,
                 "line {line}: joint {}: <axis> is the zero vector; a joint axis needs a direction",
@@ -506,3 +514,17 @@ impl fmt::Display for UrdfError {
 }
 
 impl std::error::Error for UrdfError {}
+
+/// For a link off the chain whose body is merged into a chain link: says so, and how to
+/// take the file as it is.
+fn off_chain(f: &mut fmt::Formatter<'_>, merged_into: &Option<String>) -> fmt::Result {
+    match merged_into {
+        Some(into) => write!(
+            f,
+            " (the link is off the chain: its joints are held and it is merged into link {}; \
+             `unchecked: inertia` takes the file's values as they are)",
+            Quoted(into)
+        ),
+        None => f.write_str(" (`unchecked: inertia` takes the file's values as they are)"),
+    }
+}

@@ -23,8 +23,14 @@ struct Part {
     i: Matrix3<f64>,
 }
 
-/// The merged inertial data of each moving joint's child link, in its frame.
-pub(super) fn bodies(tree: &Tree, sel: &Selection) -> Result<Vec<Inertial>, UrdfError> {
+/// The merged inertial data of each moving joint's child link, in its frame. Every link
+/// that enters a body must have a mass and diagonal moments of at least 0 (unless
+/// `checked` is false: `unchecked: inertia`).
+pub(super) fn bodies(
+    tree: &Tree,
+    sel: &Selection,
+    checked: bool,
+) -> Result<Vec<Inertial>, UrdfError> {
     let robot = tree.robot;
     // For each link: the moving joint whose child link it is merged into (None in the
     // fixed base), and its placement in that link's frame. Parents come first in
@@ -71,12 +77,22 @@ pub(super) fn bodies(tree: &Tree, sel: &Selection) -> Result<Vec<Inertial>, Urdf
             *s = x;
         }
     }
+    let chain_links: Vec<&str> = sel
+        .path
+        .iter()
+        .filter(|&&j| matches!(sel.roles.get(j), Some(Role::Moving(_))))
+        .filter_map(|&j| robot.joints.get(j).map(|j| j.child.as_str()))
+        .collect();
     let mut parts: Vec<Vec<Part>> = vec![Vec::new(); sel.moving];
     for (l, link) in robot.links.iter().enumerate() {
         let (Some(&Some(k)), Some(x), Some(raw)) = (body.get(l), place.get(l), &link.inertial)
         else {
             continue;
         };
+        if checked {
+            let into = chain_links.get(k).copied().unwrap_or_default();
+            physical(&link.name, raw, (into != link.name).then_some(into))?;
+        }
         if let Some(ps) = parts.get_mut(k) {
             ps.push(carried(&own(raw), x));
         }
@@ -108,6 +124,33 @@ pub(super) fn bodies(tree: &Tree, sel: &Selection) -> Result<Vec<Inertial>, Urdf
             }
         })
         .collect()
+}
+
+/// A link's mass and diagonal moments are at least 0; `merged_into` names the chain link
+/// an off-chain link is merged into, for the message.
+fn physical(link: &str, raw: &RawInertial, merged_into: Option<&str>) -> Result<(), UrdfError> {
+    let merged_into = merged_into.map(str::to_string);
+    if raw.mass < 0.0 {
+        return Err(UrdfError::NegativeMass {
+            link: link.to_string(),
+            mass: raw.mass,
+            line: raw.lines[0],
+            merged_into,
+        });
+    }
+    let names = ["ixx", "iyy", "izz"];
+    for (&value, entry) in raw.inertia.iter().zip(names) {
+        if value < 0.0 {
+            return Err(UrdfError::NegativeInertia {
+                link: link.to_string(),
+                entry,
+                value,
+                line: raw.lines[1],
+                merged_into,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// A link's `<inertial>` in the link frame: com = xyz, inertia R(rpy)·I·R(rpy)ᵀ.
@@ -219,6 +262,7 @@ mod tests {
     fn rotated_and_carried() {
         // A box with principal moments (1, 2, 3) turned 90° about z: x and y swap.
         let raw = RawInertial {
+            lines: [0, 0],
             mass: 2.0,
             xyz: [0.1, 0.2, 0.3],
             rpy: [0.0, 0.0, std::f64::consts::FRAC_PI_2],

@@ -50,6 +50,10 @@ pub struct Options<'a> {
     /// is not listed is held at 0. A chain joint listed here is held too (it leaves the
     /// chain's moving joints).
     pub lock: &'a [(String, f64)],
+    /// `unchecked: inertia`: the file's masses and moments taken as they are. Otherwise
+    /// (the default) every link that enters the model must have a mass and diagonal
+    /// moments of at least 0.
+    pub unchecked_inertia: bool,
 }
 
 /// The serial chain read from a file.
@@ -127,7 +131,7 @@ pub fn read(xml: &str, options: &Options) -> Result<Chain, UrdfError> {
     let robot = xml::parse(xml)?;
     let tree = tree::Tree::build(&robot)?;
     let sel = chain::select(&tree, options)?;
-    let bodies = merge::bodies(&tree, &sel)?;
+    let bodies = merge::bodies(&tree, &sel, !options.unchecked_inertia)?;
     let mut joints = Vec::with_capacity(sel.moving);
     let mut origin = Vec::new();
     for &i in &sel.path {

@@ -9,6 +9,7 @@ fn opts<'a>(last: Option<&'a str>, lock: &'a [(String, f64)]) -> Options<'a> {
     Options {
         last_joint: last,
         lock,
+        unchecked_inertia: false,
     }
 }
 
@@ -631,6 +632,7 @@ fn chain_structs(n: usize, kind: xml::Kind) -> xml::Robot {
         xyz: [0.0, 0.0, 0.1],
         rpy: [0.0; 3],
         inertia: [0.0; 6],
+        lines: [0, 0],
     };
     xml::Robot {
         name: "r".into(),
@@ -672,7 +674,7 @@ fn deep_held_tail_is_merged() {
     let t = tree::Tree::build(&r).unwrap();
     let sel = chain::select(&t, &opts(Some("j50000"), &[])).unwrap();
     assert_eq!((sel.moving, sel.path.len()), (50_000, 50_000));
-    let bodies = merge::bodies(&t, &sel).unwrap();
+    let bodies = merge::bodies(&t, &sel, true).unwrap();
     let last = bodies[49_999];
     assert_eq!(last.mass, 50_001.0);
     // Link l50000 + k sits 0.1 k above l50000, its com 0.1 higher: mean 0.1 (1 + 25,000).
@@ -892,4 +894,75 @@ fn random_mutations_never_panic() {
     }
     // Both outcomes occur, so the mutations neither wreck every file nor miss them all.
     assert!(oks > 30 && errs > 100, "{oks} read, {errs} refused");
+}
+
+/// base —j1→ l1 (chain) —f (fixed)→ side, and base —h (revolute, off the chain)→ leg;
+/// `side` and `leg` have the inertia `inertia`.
+fn arm_with_side_links(inertia: &str) -> String {
+    let body = |name: &str| {
+        format!(
+            "<link name=\"{name}\"><inertial><mass value=\"1\"/><inertia {inertia} ixy=\"0\" \
+             ixz=\"0\" iyz=\"0\"/></inertial></link>\n"
+        )
+    };
+    robot(&format!(
+        "<link name=\"base\"/>\n{}{}{}{}{}{}",
+        link("l1", Some((2.0, "0 0 0.1"))),
+        body("side"),
+        body("leg"),
+        joint("j1", "revolute", "base", "l1", "<axis xyz=\"0 0 1\"/>"),
+        joint("f", "fixed", "l1", "side", "<origin xyz=\"0.1 0 0\"/>"),
+        joint("h", "revolute", "base", "leg", "<axis xyz=\"0 1 0\"/>"),
+    ))
+}
+
+#[test]
+fn negative_moments_are_checked_on_the_links_that_enter() {
+    let last = opts(Some("j1"), &[]);
+    // Rounding noise is zero, wherever the link is.
+    let c = ok(
+        &arm_with_side_links("ixx=\"-5.42101e-20\" iyy=\"0.01\" izz=\"0.01\""),
+        &last,
+    );
+    assert!(
+        c.joints[0].inertial.inertia.iter().all(|x| *x >= 0.0),
+        "{c:?}"
+    );
+    // A real negative moment: `leg` hangs from the fixed base and never enters; `side`
+    // is merged into l1, so the error names it as off the chain.
+    let e = err(
+        &arm_with_side_links("ixx=\"-0.5\" iyy=\"0.01\" izz=\"0.01\""),
+        &last,
+    );
+    assert!(
+        matches!(&e, UrdfError::NegativeInertia { link, entry: "ixx", merged_into: Some(into), .. }
+            if link == "side" && into == "l1"),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("off the chain") && text.contains("unchecked: inertia"),
+        "{text}"
+    );
+    // `unchecked: inertia` takes the file as it is.
+    let unchecked = Options {
+        unchecked_inertia: true,
+        ..last
+    };
+    let c = ok(
+        &arm_with_side_links("ixx=\"-0.5\" iyy=\"0.01\" izz=\"0.01\""),
+        &unchecked,
+    );
+    assert_eq!(c.joints.len(), 1);
+    // A chain link's own negative mass.
+    let text = robot(&format!(
+        "<link name=\"base\"/>\n{}{}",
+        link("l1", Some((-2.0, "0 0 0.1"))),
+        joint("j1", "revolute", "base", "l1", "<axis xyz=\"0 0 1\"/>"),
+    ));
+    let e = err(&text, &Options::default());
+    assert!(
+        matches!(&e, UrdfError::NegativeMass { link, merged_into: None, .. } if link == "l1"),
+        "{e:?}"
+    );
 }

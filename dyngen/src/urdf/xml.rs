@@ -36,8 +36,12 @@ pub(super) struct RawInertial {
     pub mass: f64,
     pub xyz: [f64; 3],
     pub rpy: [f64; 3],
-    /// `[ixx, iyy, izz, ixy, ixz, iyz]`.
+    /// `[ixx, iyy, izz, ixy, ixz, iyz]`; a diagonal moment below zero by rounding only
+    /// is 0 ([`rounding_to_zero`]).
     pub inertia: [f64; 6],
+    /// The lines of `<mass>` and `<inertia>`, for the checks of the links that enter
+    /// the model (merge.rs): a link that stays in the fixed base is not checked.
+    pub lines: [usize; 2],
 }
 
 /// A joint's `type`.
@@ -141,7 +145,7 @@ fn link(lines: &Lines, node: Node) -> Result<Link, UrdfError> {
     let item = Item::Link(Some(name.clone()));
     let inertial = match first(node, "inertial") {
         None => None,
-        Some(inl) => Some(inertial(lines, inl, &item, &name)?),
+        Some(inl) => Some(inertial(lines, inl, &item)?),
     };
     Ok(Link {
         name,
@@ -150,7 +154,7 @@ fn link(lines: &Lines, node: Node) -> Result<Link, UrdfError> {
     })
 }
 
-fn inertial(lines: &Lines, node: Node, item: &Item, link: &str) -> Result<RawInertial, UrdfError> {
+fn inertial(lines: &Lines, node: Node, item: &Item) -> Result<RawInertial, UrdfError> {
     let (xyz, rpy) = origin(lines, node, item)?;
     let missing = |element| UrdfError::MissingElement {
         item: item.clone(),
@@ -165,13 +169,6 @@ fn inertial(lines: &Lines, node: Node, item: &Item, link: &str) -> Result<RawIne
         attribute: "value",
         line: lines.of(m),
     })?;
-    if mass < 0.0 {
-        return Err(UrdfError::NegativeMass {
-            link: link.to_string(),
-            mass,
-            line: lines.of(m),
-        });
-    }
     let i = first(node, "inertia").ok_or_else(|| missing("inertia"))?;
     let mut inertia = [0.0; 6];
     let names = ["ixx", "iyy", "izz", "ixy", "ixz", "iyz"];
@@ -184,22 +181,27 @@ fn inertial(lines: &Lines, node: Node, item: &Item, link: &str) -> Result<RawIne
                 line: lines.of(i),
             })?;
     }
-    for (&value, entry) in inertia.iter().zip(names).take(3) {
-        if value < 0.0 {
-            return Err(UrdfError::NegativeInertia {
-                link: link.to_string(),
-                entry,
-                value,
-                line: lines.of(i),
-            });
-        }
-    }
+    rounding_to_zero(&mut inertia);
     Ok(RawInertial {
         mass,
         xyz,
         rpy,
         inertia,
+        lines: [lines.of(m), lines.of(i)],
     })
+}
+
+/// Sets to 0 a diagonal moment that is negative by rounding only: above −10⁻¹² kg·m²,
+/// or above −10⁻⁹ of the link's largest moment (CAD exports print −5.4·10⁻²⁰ for 0).
+/// Anything more negative is kept, and rejected if the link enters the model.
+fn rounding_to_zero(inertia: &mut [f64; 6]) {
+    let largest = inertia[..3].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let noise = 1e-12f64.max(1e-9 * largest);
+    for moment in &mut inertia[..3] {
+        if *moment < 0.0 && *moment >= -noise {
+            *moment = 0.0;
+        }
+    }
 }
 
 fn joint(lines: &Lines, node: Node) -> Result<Joint, UrdfError> {
@@ -702,19 +704,26 @@ mod tests {
     }
 
     #[test]
-    fn negative_mass_and_inertia() {
-        let e = err(&inertial_xml("<mass value=\"-1\"/>"));
-        assert!(
-            matches!(&e, UrdfError::NegativeMass { link, mass, line: 4 } if link == "a" && *mass == -1.0)
-        );
-        assert!(e.to_string().contains("negative mass"), "{e}");
-        let e = err(&inertial_xml(
-            "<mass value=\"1\"/><inertia ixx=\"1\" iyy=\"-2\" izz=\"1\" ixy=\"-5\" ixz=\"0\" iyz=\"0\"/>",
-        ));
-        assert!(
-            matches!(&e, UrdfError::NegativeInertia { entry: "iyy", value, .. } if *value == -2.0)
-        );
-        assert!(e.to_string().contains("iyy"), "{e}");
+    fn negative_values_are_kept_and_rounding_noise_is_zero() {
+        // Checked later, for the links that enter the model (merge.rs).
+        let r = parse(&inertial_xml(
+            "<mass value=\"-1\"/><inertia ixx=\"1\" iyy=\"-2\" izz=\"1\" ixy=\"-5\" ixz=\"0\" iyz=\"0\"/>",
+        ))
+        .unwrap();
+        let i = r.links[0].inertial.as_ref().unwrap();
+        assert_eq!((i.mass, i.inertia[1], i.lines), (-1.0, -2.0, [4, 4]));
+        let r = parse(&inertial_xml(
+            "<mass value=\"1\"/><inertia ixx=\"-5.42101e-20\" iyy=\"0.5\" izz=\"-4e-10\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>",
+        ))
+        .unwrap();
+        let i = r.links[0].inertial.as_ref().unwrap();
+        assert_eq!(&i.inertia[..3], &[0.0, 0.5, 0.0]);
+        // −10⁻⁸ against a largest moment of 10⁻³ is more than rounding: kept.
+        let r = parse(&inertial_xml(
+            "<mass value=\"1\"/><inertia ixx=\"-1e-8\" iyy=\"1e-3\" izz=\"1e-3\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>",
+        ))
+        .unwrap();
+        assert_eq!(r.links[0].inertial.as_ref().unwrap().inertia[0], -1e-8);
     }
 
     #[test]

@@ -29,6 +29,12 @@ pub(super) struct Body<'a> {
     pub(super) next: usize,
 }
 
+/// The most terms one emitted sum has before its partial sum goes to an intermediate:
+/// a sum is a left-nested expression, and rustc's recursion through thousands of levels
+/// overflows its stack. The partial sums keep the order of the additions, so the
+/// results are the same bits.
+pub(super) const SUM_CHUNK: usize = 256;
+
 /// An `f64` literal.
 fn lit(x: f64) -> TokenStream {
     let l = Literal::f64_unsuffixed(x);
@@ -162,6 +168,9 @@ impl<'a> Body<'a> {
                 (_, false) => quote!(#expr + #piece),
                 (_, true) => quote!(#expr - #piece),
             };
+            if (i + 1) % SUM_CHUNK == 0 && i + 1 < terms.len() {
+                expr = self.bind(expr);
+            }
         }
         if terms.len() == 1 {
             return expr;
@@ -196,6 +205,9 @@ impl<'a> Body<'a> {
             } else {
                 quote!(#expr + #piece)
             };
+            if (i + 1) % SUM_CHUNK == 0 && i + 1 < by_a.len() {
+                expr = self.bind(expr);
+            }
         }
         expr
     }

@@ -36,6 +36,7 @@ pub(super) fn validate(robot: &Robot, lit: &syn::LitStr, dir: &Path) -> syn::Res
     let options = urdf::Options {
         last_joint: robot.last_joint.as_ref().map(|n| n.name.as_str()),
         lock: &lock,
+        unchecked_inertia: robot.unchecked.is_some(),
     };
     let chain = urdf::read(&text, &options).map_err(|e| {
         let span = e
