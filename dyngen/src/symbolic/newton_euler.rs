@@ -1514,17 +1514,72 @@ fn rotor_torque(ne: &mut Ne, j: &JointPolys, qdd: &G) -> G {
     }
 }
 
-/// How much smaller than its row's largest entry a pivot may be (threshold pivoting).
+/// How much smaller than its row's largest entry a pivot may be where the pivots of
+/// lowest degree alone would let L amplify rounding errors (threshold pivoting).
 const PIVOT_THRESHOLD: f64 = 0.1;
 
+/// The most L may amplify the rounding errors of the a_k (max over the pivots of
+/// Σ_k |combination_k|·‖a_k‖∞) before the pivots are chosen by size as well.
+const MAX_GROWTH: f64 = 100.0;
+
 /// Pivot monomials and L on them: Gauss–Jordan on the rows a_k = Σ_ν A_kν ν, choosing
-/// per row, among the entries at least [`PIVOT_THRESHOLD`] of its largest, the monomial
-/// of lowest degree (then lowest parameter index).
+/// per row the monomial of lowest degree (then lowest parameter index); where that lets L
+/// grow past [`MAX_GROWTH`] (rows with entries of very different sizes, as constant angles
+/// near right angles make), among the entries at least [`PIVOT_THRESHOLD`] of the row's
+/// largest only.
 fn choose_pivots(
     l: &Layout,
     coefficients: &[Poly],
     order: u8,
 ) -> Option<BTreeMap<Mono, Vec<(usize, Ratio)>>> {
+    let by_degree = eliminate(l, coefficients, order, 0.0)?;
+    if growth(coefficients, &by_degree) <= MAX_GROWTH {
+        return rounded(by_degree);
+    }
+    rounded(eliminate(l, coefficients, order, PIVOT_THRESHOLD)?)
+}
+
+/// Each pivot: (column, combination of a_k), in exact rationals.
+type Pivots = Vec<(Mono, BTreeMap<usize, Rational>)>;
+
+/// How much L may amplify the rounding errors of the a_k: max over the pivots of
+/// Σ_k |combination_k|·‖a_k‖∞.
+fn growth(coefficients: &[Poly], pivots: &Pivots) -> f64 {
+    let size: Vec<f64> = coefficients
+        .iter()
+        .map(|a| {
+            a.into_iter()
+                .map(|t| magnitude(t.coefficient))
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    pivots
+        .iter()
+        .map(|(_, rhs)| {
+            rhs.iter()
+                .map(|(k, v)| magnitude(v) * size[*k])
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The pivots' combinations rounded to `i128` ratios.
+fn rounded(pivots: Pivots) -> Option<BTreeMap<Mono, Vec<(usize, Ratio)>>> {
+    pivots
+        .into_iter()
+        .map(|(col, rhs)| {
+            let combo = rhs
+                .into_iter()
+                .map(|(k, v)| Some((k, ratio_of(&v)?)))
+                .collect::<Option<Vec<_>>>()?;
+            Some((col, combo))
+        })
+        .collect()
+}
+
+/// Gauss–Jordan on the rows a_k = Σ_ν A_kν ν: per row, among the entries at least
+/// `threshold` of its largest, the monomial first in pivot order `order`.
+fn eliminate(l: &Layout, coefficients: &[Poly], order: u8, threshold: f64) -> Option<Pivots> {
     let tail = l.tail;
     // Orders: lowest degree first, ties broken by the last (or first) parameter the
     // monomial uses, lowest or highest; parameters of links near the base come first.
@@ -1578,7 +1633,7 @@ fn choose_pivots(
         let largest = row.values().map(magnitude).fold(0.0, f64::max);
         let col = row
             .iter()
-            .filter(|(_, v)| magnitude(v) >= PIVOT_THRESHOLD * largest)
+            .filter(|(_, v)| threshold == 0.0 || magnitude(v) >= threshold * largest)
             .map(|(m, _)| m)
             .min_by_key(|m| key(m))?
             .clone();
@@ -1597,15 +1652,7 @@ fn choose_pivots(
         }
         done.push((col, row, rhs));
     }
-    done.into_iter()
-        .map(|(col, _, rhs)| {
-            let combo = rhs
-                .into_iter()
-                .map(|(k, v)| Some((k, ratio_of(&v)?)))
-                .collect::<Option<Vec<_>>>()?;
-            Some((col, combo))
-        })
-        .collect()
+    Some(done.into_iter().map(|(col, _, rhs)| (col, rhs)).collect())
 }
 
 /// A program's graph in one of its forms (as built, [`factored`] or [`reassociate`]d),

@@ -86,14 +86,21 @@ fn natural_scale(p: &Sparse, terms: &[(Vec<u16>, Rational)]) -> Rational {
     }
 }
 
-/// The pivot column of a new row: the first among the entries within a factor 10 of the
-/// largest (threshold pivoting). A tiny pivot would put its reciprocal into every row
+/// The pivot column of a new row: among the entries within a factor 10 of the largest
+/// (threshold pivoting), the first short one, else the first. A tiny pivot would put its reciprocal into every row
 /// reduced by this one. The pivot changes no result (the coefficients and each p_t's
 /// combination of them are unique), only the size of the numbers on the way.
 fn pivot_of(x: &Sparse) -> usize {
     let largest = x.values().map(magnitude).fold(0.0, f64::max);
-    x.iter()
-        .find(|(_, v)| magnitude(v) >= 0.1 * largest)
+    let large = || x.iter().filter(|(_, v)| magnitude(v) >= 0.1 * largest);
+    // A short pivot (a parameter's own integer coefficient) keeps the rows it reduces
+    // short too: exact arithmetic on long rationals is where a regrouping spends its time.
+    let short = |v: &Rational| {
+        i64::try_from(v.numerator()).is_ok() && i64::try_from(v.denominator()).is_ok()
+    };
+    large()
+        .find(|(_, v)| short(v))
+        .or_else(|| large().next())
         .map_or(0, |(k, _)| *k)
 }
 

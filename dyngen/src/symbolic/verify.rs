@@ -54,6 +54,7 @@ pub(crate) fn verify(d: &Derivation) -> Result<(), DeriveError> {
                 n,
                 floor: 0.0,
                 report: std::env::var_os("DYNGEN_TIMING").is_some(),
+                first: k == 0,
             };
             check.all()?;
         }
@@ -173,9 +174,12 @@ fn poly(p: &PolyData, vars: &[f64]) -> f64 {
     p.terms
         .iter()
         .map(|t| {
-            t.vars.iter().fold(t.coeff.to_f64(), |acc, (v, e)| {
-                acc * vars[*v].powi(i32::from(*e))
-            })
+            t.vars
+                .iter()
+                .fold(t.coeff.to_f64(), |acc, &(v, e)| match e {
+                    1 => acc * vars[v],
+                    e => acc * vars[v].powi(i32::from(e)),
+                })
         })
         .sum()
 }
@@ -243,6 +247,8 @@ struct Check<'a> {
     floor: f64,
     /// `DYNGEN_TIMING` is set: each comparison's worst error goes to stderr.
     report: bool,
+    /// The first state of a parameter set (where the largest closed forms are checked).
+    first: bool,
 }
 
 /// The reference quantities of one state, from [`crate::numeric`].
@@ -349,6 +355,10 @@ impl Check<'_> {
         let eval = |ps: &[PolyData]| ps.iter().map(|p| poly(p, v)).collect::<Vec<f64>>();
         self.compare("M(q) (closed form)", &eval(&d.mass), &r.mass)?;
         self.compare("g(q) (closed form)", &eval(&d.gravity), &r.gravity)?;
+        if !self.first {
+            // C q̇ and τ have the most terms; their programs are checked at every state.
+            return Ok(());
+        }
         self.compare(
             "C(q, q̇) q̇ (closed form)",
             &eval(&d.coriolis_vector),
