@@ -51,6 +51,7 @@ ARMS = [
     ("ur5", "ur5_robot.urdf", "ur_description/urdf/ur5_robot.urdf", "wrist_3_joint", 11),
     ("panda", "panda.urdf", "panda_description/urdf/panda.urdf", "panda_joint7", 12),
     ("z1", "z1.urdf", "z1_description/urdf/z1.urdf", "joint6", 13),
+    ("so100", "so100.urdf", "so_arm_description/urdf/so100.urdf", "gripper", 14),
 ]
 
 
