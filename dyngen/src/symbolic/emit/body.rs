@@ -374,3 +374,50 @@ pub(super) fn finish(d: &Derivation, b: Body, inputs: &[&str], result: TokenStre
     let decl = declare_temps(b.next, quote!(T));
     quote!(#pro #decl #(#lets)* #result)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sum of 1,000 terms is emitted as statements of at most [`SUM_CHUNK`] terms
+    /// each (rustc recurses through a nested sum and overflows its stack on long ones),
+    /// in the same order.
+    #[test]
+    fn long_sums_are_split_into_bounded_statements() {
+        let var = |v: usize| format_ident!("x{}", v);
+        let mut body = Body::new(&var);
+        let terms: Vec<Term> = (0..1000)
+            .map(|v| Term {
+                coeff: Ratio::int(if v % 3 == 0 { -2 } else { 1 }),
+                vars: vec![(v, 1)],
+            })
+            .collect();
+        let out = body.poly(&terms).to_string();
+        let most = body
+            .lets
+            .iter()
+            .map(|l| {
+                let l = l.to_string();
+                l.matches(" + ").count() + l.matches(" - ").count()
+            })
+            .max()
+            .unwrap_or(0);
+        assert!(most <= SUM_CHUNK, "a statement with {most} additions");
+        assert!(body.lets.len() >= 1000 / SUM_CHUNK, "{}", body.lets.len());
+        // The partial sums chain in order: each statement starts from the last one.
+        for pair in body.lets.windows(2) {
+            let first = pair[0].to_string();
+            let id = first
+                .split(" =")
+                .next()
+                .unwrap_or_default()
+                .trim()
+                .to_string();
+            assert!(
+                pair[1].to_string().contains(&format!("= {id} ")),
+                "{pair:?}"
+            );
+        }
+        assert!(out.starts_with('w'), "{out}");
+    }
+}
