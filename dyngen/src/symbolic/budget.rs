@@ -160,6 +160,44 @@ mod tests {
     use super::*;
 
     #[test]
+    fn angles_near_right_angles_are_named() {
+        let spec = crate::syntax::parse_str(
+            "robot Arm {
+                joints: [
+                    revolute { theta: q1, d: 0.1, a: 0, alpha: 1.5708 },
+                    revolute { theta: q2, d: 0, a: 0.3, alpha: -90deg },
+                    prismatic { theta: 3.14159, d: q3, a: 0, alpha: 0.3 },
+                ],
+                links: [{}, {}, {}],
+            }",
+        )
+        .expect("valid")
+        .spec;
+        let advice = snap_advice(&spec);
+        assert!(advice.contains("2 constant angles"), "{advice}");
+        assert!(
+            advice.contains("alpha of joint 1: 1.5708 (3.7e-6 rad off)"),
+            "{advice}"
+        );
+        assert!(
+            advice.contains("theta of joint 3: 3.14159 (2.7e-6 rad off)"),
+            "{advice}"
+        );
+        assert!(advice.contains("write them exactly"), "{advice}");
+        // Exact right angles and generic ones (0.3 rad) are not named.
+        assert!(
+            !advice.contains("joint 2") && !advice.contains("0.3"),
+            "{advice}"
+        );
+        let exact = crate::syntax::parse_str(
+            "robot Arm { joints: [revolute { theta: q1, d: 0, a: 1, alpha: 90deg }], links: [{}] }",
+        )
+        .expect("valid")
+        .spec;
+        assert_eq!(snap_advice(&exact), "");
+    }
+
+    #[test]
     fn tolerances_cover_the_angles() {
         assert_eq!(round_up(7.3e-6), "8e-6");
         assert_eq!(round_up(2.65e-6), "3e-6");

@@ -5,8 +5,11 @@
 //! Steps, one module each: [`setup`] (variables, exact angles) → [`kinematics`]
 //! (moving frames) → [`lagrange`] (T, U, M, g, Christoffel C) with [`ring`]'s
 //! trigonometric reduction after every product → [`regroup`] (dynamic coefficients)
-//! → [`emit`] (straight-line Rust; [`readable`] and [`text`] write the formulas for
-//! people). All Symbolica work runs inside [`session::with_symbolica`].
+//! → [`newton_euler`] (the functions' programs in the coefficients; [`optimize`] for the
+//! expanded forms) → `verify` (every program and formula against [`crate::numeric`];
+//! nothing unchecked is emitted) → [`emit`] (straight-line Rust; [`readable`] and
+//! [`text`] write the formulas for people). `budget` bounds the steps. All Symbolica
+//! work runs inside [`session::with_symbolica`].
 
 mod budget;
 pub mod emit;
