@@ -2,9 +2,9 @@
 //! to statements: intermediates in `w`, outputs in `o`, and products fused into the
 //! sum that reads them as multiply–adds (`cpu.mul_add`, [`crate::fma`]).
 
-use super::super::optimize::{Chains, Op, Program, Slot};
+use super::super::optimize::{reads, Chains, Op, Program, Slot};
 use super::super::Derivation;
-use super::body::{declare_temps, prologue, tlit};
+use super::body::{declare_temps, prologue, tlit, SUM_CHUNK};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
@@ -52,11 +52,29 @@ pub(super) fn program_body(
             }
         };
         let fused = !fuse.from[at].is_empty();
-        let rhs = match &ins.op {
-            Op::Add(v) if fused => fused_sum(v, &factors, &mut slot),
-            Op::Sub(a, b) if fused => fused_difference(a, b, &factors, &mut slot),
-            op => plain(op, &mut slot),
+        // A long sum's partial sums go to its destination (same additions in the same
+        // order), unless the instruction reads that slot itself.
+        let reads_out = reads(&ins.op).into_iter().any(|r| *r == ins.out)
+            || fuse.from[at].iter().any(|(_, i)| {
+                reads(&prog.instrs[*i].op)
+                    .into_iter()
+                    .any(|r| *r == ins.out)
+            });
+        let mut partial = Vec::new();
+        let dest = out.clone();
+        let mut flush = |e: TokenStream| -> TokenStream {
+            if reads_out {
+                return e;
+            }
+            partial.push(quote!(#dest = #e;));
+            dest.clone()
         };
+        let rhs = match &ins.op {
+            Op::Add(v) if fused => fused_sum(v, &factors, &mut slot, &mut flush),
+            Op::Sub(a, b) if fused => fused_difference(a, b, &factors, &mut slot),
+            op => plain(op, &mut slot, &mut flush),
+        };
+        stmts.extend(partial);
         stmts.push(quote!(#out = #rhs;));
     }
     let temps = prog.temps;
@@ -79,6 +97,7 @@ fn fused_sum(
     v: &[Slot],
     factors: &dyn Fn(usize) -> Option<(Slot, Slot)>,
     slot: &mut dyn FnMut(&Slot) -> TokenStream,
+    flush: &mut dyn FnMut(TokenStream) -> TokenStream,
 ) -> TokenStream {
     let mut plain = Vec::new();
     let mut products = Vec::new();
@@ -88,11 +107,20 @@ fn fused_sum(
             None => plain.push(slot(part)),
         }
     }
+    let (mut steps, total) = (1, plain.len() + products.len());
+    let mut bound = |e: TokenStream, steps: &mut usize| {
+        *steps += 1;
+        if *steps % SUM_CHUNK == 0 && *steps < total {
+            flush(e)
+        } else {
+            e
+        }
+    };
     let mut expr = match plain.split_first() {
         Some((first, rest)) => {
             let mut e = first.clone();
             for part in rest {
-                e = quote!(#e + #part);
+                e = bound(quote!(#e + #part), &mut steps);
             }
             e
         }
@@ -104,7 +132,7 @@ fn fused_sum(
     };
     for (p, q) in products {
         let (p, q) = (slot(&p), slot(&q));
-        expr = quote!(cpu.mul_add(#p, #q, #expr));
+        expr = bound(quote!(cpu.mul_add(#p, #q, #expr)), &mut steps);
     }
     expr
 }
@@ -138,7 +166,11 @@ fn fused_difference(
 }
 
 /// An instruction without fused products.
-fn plain(op: &Op, slot: &mut dyn FnMut(&Slot) -> TokenStream) -> TokenStream {
+fn plain(
+    op: &Op,
+    slot: &mut dyn FnMut(&Slot) -> TokenStream,
+    flush: &mut dyn FnMut(TokenStream) -> TokenStream,
+) -> TokenStream {
     match op {
         Op::Add(v) | Op::Mul(v) => {
             let plus = matches!(op, Op::Add(_));
@@ -149,6 +181,9 @@ fn plain(op: &Op, slot: &mut dyn FnMut(&Slot) -> TokenStream) -> TokenStream {
                     (_, true) => quote!(#expr + #part),
                     (_, false) => quote!(#expr * #part),
                 };
+                if (k + 1) % SUM_CHUNK == 0 && k + 1 < v.len() {
+                    expr = flush(expr);
+                }
             }
             if v.is_empty() {
                 expr = if plus {
@@ -223,4 +258,57 @@ fn fused_products(prog: &Program) -> Fusion {
         }
     }
     fusion
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn var(s: &Slot) -> TokenStream {
+        match s {
+            Slot::Var(i) => {
+                let id = format_ident!("x{}", i);
+                quote!(#id)
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// A 1,000-operand sum (as Symbolica's evaluator may export for an expanded entry)
+    /// leaves its partial sums every [`SUM_CHUNK`] operands, in order, so no emitted
+    /// expression nests deeper than that; the same for a sum of fused products.
+    #[test]
+    fn long_sums_flush_their_partial_sums() {
+        let v: Vec<Slot> = (0..1000).map(Slot::Var).collect();
+        let mut parts = Vec::new();
+        let mut flush = |e: TokenStream| {
+            parts.push(e.to_string());
+            quote!(acc)
+        };
+        let rhs = plain(&Op::Add(v.clone()), &mut var, &mut flush).to_string();
+        assert_eq!(parts.len(), 3);
+        assert!(parts[0].starts_with("x0 + x1 ") && parts[0].ends_with("+ x255"));
+        assert!(parts[1].starts_with("acc + x256 ") && parts[1].ends_with("+ x511"));
+        assert!(
+            rhs.starts_with("acc + x768 ") && rhs.ends_with("+ x999"),
+            "{rhs}"
+        );
+        for p in parts.iter().chain([&rhs]) {
+            assert!(p.matches(" + ").count() <= SUM_CHUNK, "{p}");
+        }
+        // Every operand a fused product: nested mul_adds, flushed the same way.
+        let factors = |k: usize| Some((Slot::Var(2 * k), Slot::Var(2 * k + 1)));
+        let mut parts = Vec::new();
+        let mut flush = |e: TokenStream| {
+            parts.push(e.to_string());
+            quote!(acc)
+        };
+        let rhs = fused_sum(&v[..600], &factors, &mut var, &mut flush).to_string();
+        assert_eq!(parts.len(), 2);
+        assert!(parts[1].contains("acc"), "{}", parts[1]);
+        for p in parts.iter().chain([&rhs]) {
+            assert!(p.matches("mul_add").count() <= SUM_CHUNK, "{p}");
+        }
+        assert!(rhs.contains("x1198 , x1199 , "), "{rhs}");
+    }
 }
