@@ -168,7 +168,7 @@ impl<'a> Body<'a> {
                 (_, false) => quote!(#expr + #piece),
                 (_, true) => quote!(#expr - #piece),
             };
-            if (i + 1) % SUM_CHUNK == 0 && i + 1 < terms.len() {
+            if (i + 1).is_multiple_of(SUM_CHUNK) && i + 1 < terms.len() {
                 expr = self.bind(expr);
             }
         }
@@ -205,7 +205,7 @@ impl<'a> Body<'a> {
             } else {
                 quote!(#expr + #piece)
             };
-            if (i + 1) % SUM_CHUNK == 0 && i + 1 < by_a.len() {
+            if (i + 1).is_multiple_of(SUM_CHUNK) && i + 1 < by_a.len() {
                 expr = self.bind(expr);
             }
         }

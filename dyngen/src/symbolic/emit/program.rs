@@ -110,7 +110,7 @@ fn fused_sum(
     let (mut steps, total) = (1, plain.len() + products.len());
     let mut bound = |e: TokenStream, steps: &mut usize| {
         *steps += 1;
-        if *steps % SUM_CHUNK == 0 && *steps < total {
+        if steps.is_multiple_of(SUM_CHUNK) && *steps < total {
             flush(e)
         } else {
             e
@@ -181,7 +181,7 @@ fn plain(
                     (_, true) => quote!(#expr + #part),
                     (_, false) => quote!(#expr * #part),
                 };
-                if (k + 1) % SUM_CHUNK == 0 && k + 1 < v.len() {
+                if (k + 1).is_multiple_of(SUM_CHUNK) && k + 1 < v.len() {
                     expr = flush(expr);
                 }
             }
