@@ -9,8 +9,6 @@
 //! to ±25 %. States are points of a Kronecker sequence (fractional parts of multiples
 //! of square roots of primes): deterministic, and generic for the polynomials involved.
 
-#[cfg(test)]
-use super::optimize::{Op, Program, Slot};
 use super::setup::TailVar;
 use super::spec::{Elementary, Expr, JointSpec, RobotSpec};
 use super::{Derivation, DeriveError, PolyData};
@@ -137,11 +135,6 @@ impl State {
         }
         v[d.a_start()..].copy_from_slice(a);
         v
-    }
-
-    /// The same state with q̇ = q̈ = 0 in the variables (for g, U).
-    fn with(&self, q: Vec<f64>, qd: Vec<f64>, qdd: Vec<f64>) -> State {
-        State { q, qd, qdd }
     }
 }
 
@@ -374,11 +367,12 @@ impl Check<'_> {
         let e = |e: numeric::NumericError| DeriveError::Invalid(format!("{e}"));
         let t = numeric::kinetic_energy(m, &s.q, &s.qd).map_err(e)?;
         self.compare("the kinetic energy", &[poly(&d.kinetic, &self.vars)], &[t])?;
-        let other = s.with(
-            s.q.iter().map(|q| 0.5 - 0.7 * q).collect(),
-            s.qd.clone(),
-            s.qdd.clone(),
-        );
+        // Another configuration, for a difference of U (U is emitted up to a constant).
+        let other = State {
+            q: s.q.iter().map(|q| 0.5 - 0.7 * q).collect(),
+            qd: s.qd.clone(),
+            qdd: s.qdd.clone(),
+        };
         let a = &self.vars[d.a_start()..];
         let u = |st: &State| -> Result<(f64, f64), DeriveError> {
             Ok((
@@ -525,6 +519,7 @@ fn mat_vec(m: &[f64], x: &[f64], cols: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::symbolic::optimize::{Op, Program, Slot};
     use crate::symbolic::{derive, Budget};
 
     /// An RPR arm with a twist, an offset and friction: every kind of value slot.
