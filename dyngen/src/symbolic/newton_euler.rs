@@ -857,8 +857,12 @@ fn smallest_form(
     let trig = latency.then_some(2 * l.n);
     // The smallest variant, then its emission order (which does not change sizes).
     let mut best: Option<Form> = None;
+    // The two graph settings share each order's pivots.
+    let orders: Vec<_> = (0..PIVOT_ORDERS)
+        .map(|order| choose_pivots(l, coefficients, order))
+        .collect();
     for variant in 0..2 * PIVOT_ORDERS {
-        let Some(pivots) = choose_pivots(l, coefficients, variant % PIVOT_ORDERS) else {
+        let Some(pivots) = orders[usize::from(variant % PIVOT_ORDERS)].clone() else {
             continue;
         };
         let mut ne = Ne {

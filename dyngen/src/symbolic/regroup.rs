@@ -104,6 +104,74 @@ fn pivot_of(x: &Sparse) -> usize {
         .map_or(0, |(k, _)| *k)
 }
 
+/// The terms of one entry grouped by configuration monomial (ordered by degree, then
+/// exponents), each term as (parameter exponents, coefficient).
+fn by_configuration(entry: &Poly, cfg: usize) -> Groups {
+    let mut groups: Groups = BTreeMap::new();
+    for t in entry {
+        let c = t.exponents[..cfg].to_vec();
+        let deg: u32 = c.iter().map(|&e| e as u32).sum();
+        groups
+            .entry((deg, c))
+            .or_default()
+            .push((t.exponents[cfg..].to_vec(), t.coefficient.clone()));
+    }
+    groups
+}
+
+/// The stage-1 polynomial Σ coefficient/scale · parameter monomial.
+fn definition<'a>(
+    l: &Layout,
+    terms: impl Iterator<Item = (&'a [u16], &'a Rational)>,
+    scale: &Rational,
+) -> Poly {
+    let mut def = l.zero();
+    for (pexp, coeff) in terms {
+        let mut e = vec![0u16; l.tail];
+        e.extend_from_slice(pexp);
+        def.append_monomial(Q.div(coeff, scale), &e);
+    }
+    def
+}
+
+/// The new coefficient a_k for a group p_t (`terms`, as columns `original`) whose
+/// remainder after the coefficients so far is `x`, with p_t = x + `mu` (in the a's):
+/// its definition, the combination of a's the new row `x` equals, and p_t's own
+/// combination. Normally a_k is p_t itself, scaled ([`natural_scale`]); where x is
+/// under [`CONDITION`] of p_t, a_k is x (largest coefficient 1): taking p_t would make x
+/// the difference of nearly equal coefficients, which f64 loses.
+fn new_coefficient(
+    l: &Layout,
+    k: usize,
+    terms: &[(Vec<u16>, Rational)],
+    original: &Sparse,
+    x: &Sparse,
+    mu: Sparse,
+    col_exps: &[Vec<u16>],
+) -> (Poly, Sparse, Sparse) {
+    let largest = |v: &Sparse| v.values().map(magnitude).fold(0.0, f64::max);
+    if largest(x) >= CONDITION * largest(original) {
+        let scale = natural_scale(original, terms);
+        let def = definition(l, terms.iter().map(|(e, c)| (e.as_slice(), c)), &scale);
+        // p_t = scale·a_k, and the new row is x = scale·a_k − mu.
+        let mut combo: Sparse = BTreeMap::from([(k, scale.clone())]);
+        axpy(&mut combo, &Q.one(), &mu);
+        (def, combo, BTreeMap::from([(k, scale)]))
+    } else {
+        let scale = x
+            .values()
+            .max_by(|a, b| magnitude(a).total_cmp(&magnitude(b)))
+            .cloned()
+            .expect("nonzero");
+        let cols = x.iter().map(|(col, c)| (col_exps[*col].as_slice(), c));
+        let def = definition(l, cols, &scale);
+        // The new row is x = scale·a_k, and p_t = scale·a_k + mu.
+        let mut lam = mu;
+        lam.insert(k, scale.clone());
+        (def, BTreeMap::from([(k, scale)]), lam)
+    }
+}
+
 /// Finds the coefficients for `entries` (polynomials in the stage-1 layout whose
 /// configuration part uses only s, c and q).
 pub fn regroup(
@@ -118,18 +186,8 @@ pub fn regroup(
     let mut coefficients: Vec<Poly> = Vec::new();
     let mut out = Vec::new();
     for entry in entries {
-        // Group the terms by configuration monomial.
-        let mut groups: Groups = BTreeMap::new();
-        for t in entry {
-            let c = t.exponents[..cfg].to_vec();
-            let deg: u32 = c.iter().map(|&e| e as u32).sum();
-            groups
-                .entry((deg, c))
-                .or_default()
-                .push((t.exponents[cfg..].to_vec(), t.coefficient.clone()));
-        }
         let mut lambdas = Vec::new();
-        for ((_, cexp), terms) in groups {
+        for ((_, cexp), terms) in by_configuration(entry, cfg) {
             let mut x: Sparse = BTreeMap::new();
             for (pexp, coeff) in &terms {
                 let next = columns.len();
@@ -158,42 +216,7 @@ pub fn regroup(
                     "more than {max_coefficients} dynamic coefficients"
                 )));
             }
-            let largest = |v: &Sparse| v.values().map(magnitude).fold(0.0, f64::max);
-            let (def, combo, lam) = if largest(&x) >= CONDITION * largest(&original) {
-                // A new coefficient: p_t itself, so p_t = scale · a_k.
-                let scale = natural_scale(&original, &terms);
-                let mut def = l.zero();
-                for (pexp, coeff) in &terms {
-                    let mut e = vec![0u16; cfg];
-                    e.extend_from_slice(pexp);
-                    def.append_monomial(Q.div(coeff, &scale), &e);
-                }
-                // The new row is x = scale·a_k − Σ (mu as combo).
-                let mut combo: Sparse = BTreeMap::new();
-                combo.insert(k, scale.clone());
-                axpy(&mut combo, &Q.one(), &mu);
-                (def, combo, BTreeMap::from([(k, scale)]))
-            } else {
-                // p_t is all but a combination of the coefficients so far: what is new
-                // in it is the remainder x, and a_k = x / scale. Taking p_t would make
-                // x the difference of nearly equal coefficients, which f64 loses.
-                let scale = x
-                    .values()
-                    .max_by(|a, b| magnitude(a).total_cmp(&magnitude(b)))
-                    .cloned()
-                    .expect("nonzero");
-                let mut def = l.zero();
-                for (col, coeff) in &x {
-                    let mut e = vec![0u16; cfg];
-                    e.extend_from_slice(&col_exps[*col]);
-                    def.append_monomial(Q.div(coeff, &scale), &e);
-                }
-                // The new row is x = scale·a_k, and p_t = scale·a_k + mu.
-                let combo: Sparse = BTreeMap::from([(k, scale.clone())]);
-                let mut lam = mu;
-                lam.insert(k, scale);
-                (def, combo, lam)
-            };
+            let (def, combo, lam) = new_coefficient(l, k, &terms, &original, &x, mu, &col_exps);
             coefficients.push(def);
             let pivot = pivot_of(&x);
             let inv = Q.inv(&x[&pivot]);

@@ -24,14 +24,8 @@ const TOLERANCE: f64 = 1e-9;
 /// error is about 1e-9 of the scale with the step below).
 const DERIVATIVE_TOLERANCE: f64 = 1e-5;
 
-/// A program's outputs at `vars`, as the emitted code computes them.
-fn eval(p: &super::optimize::Program, vars: &[f64]) -> Vec<f64> {
-    p.eval(vars)
-}
-
 /// Checks what `d` would emit against [`crate::numeric`]; see the module docs.
 pub(crate) fn verify(d: &Derivation) -> Result<(), DeriveError> {
-    let n = d.n();
     for set in 0..2 {
         let values = parameter_values(&d.spec, set);
         let value = |p: &str| {
@@ -49,7 +43,6 @@ pub(crate) fn verify(d: &Derivation) -> Result<(), DeriveError> {
                 model: &model,
                 state: &state,
                 vars: state.variables(d, &a),
-                n,
                 floor: 0.0,
                 report: std::env::var_os("DYNGEN_TIMING").is_some(),
                 first: k == 0,
@@ -234,7 +227,6 @@ struct Check<'a> {
     state: &'a State,
     /// The stage-2 variables at this state.
     vars: Vec<f64>,
-    n: usize,
     /// The smallest scale an error is measured against: 10⁻³ of the largest entry of
     /// M, g, C q̇ and τ here.
     floor: f64,
@@ -262,20 +254,16 @@ impl Check<'_> {
                 .iter()
                 .map(|x| largest(x))
                 .fold(0.0, f64::max);
-        let (d, n, v) = (self.d, self.n, &self.vars);
+        let (d, n, v) = (self.d, self.d.n(), &self.vars);
         let p = &d.programs;
         let nle: Vec<f64> = add(&r.coriolis_vector, &r.gravity);
         // The closed forms first: a disagreement there is in the coefficients.
         self.closed_forms(&r)?;
-        self.compare("M(q)", &eval(&p.mass, v), &r.mass)?;
-        self.compare("g(q)", &eval(&p.gravity, v), &r.gravity)?;
-        self.compare(
-            "C(q, q̇) q̇",
-            &eval(&p.coriolis_vector, v),
-            &r.coriolis_vector,
-        )?;
-        self.compare("C(q, q̇) q̇ + g(q)", &eval(&p.nonlinear_effects, v), &nle)?;
-        let coriolis = eval(&p.coriolis, v);
+        self.compare("M(q)", &p.mass.eval(v), &r.mass)?;
+        self.compare("g(q)", &p.gravity.eval(v), &r.gravity)?;
+        self.compare("C(q, q̇) q̇", &p.coriolis_vector.eval(v), &r.coriolis_vector)?;
+        self.compare("C(q, q̇) q̇ + g(q)", &p.nonlinear_effects.eval(v), &nle)?;
+        let coriolis = p.coriolis.eval(v);
         self.compare(
             "C(q, q̇) (times q̇)",
             &mat_vec(&coriolis, &self.state.qd, n),
@@ -296,7 +284,7 @@ impl Check<'_> {
         }
         self.energies()?;
         if let Some(dp) = &p.derivatives {
-            self.derivatives(&eval(&dp.inverse, v), &eval(&dp.gravity, v), &r)?;
+            self.derivatives(&dp.inverse.eval(v), &dp.gravity.eval(v), &r)?;
         }
         Ok(())
     }
@@ -309,8 +297,8 @@ impl Check<'_> {
         let friction = numeric::friction(m, &s.qd).map_err(e)?;
         let tau = numeric::inverse_dynamics(m, &s.q, &s.qd, &s.qdd).map_err(e)?;
         Ok(Reference {
-            mass: (0..self.n * self.n)
-                .map(|k| mass[(k / self.n, k % self.n)])
+            mass: (0..self.d.n() * self.d.n())
+                .map(|k| mass[(k / self.d.n(), k % self.d.n())])
                 .collect(),
             gravity: numeric::gravity(m, &s.q).map_err(e)?,
             coriolis_vector: numeric::coriolis_vector(m, &s.q, &s.qd).map_err(e)?,
@@ -322,8 +310,8 @@ impl Check<'_> {
     /// τ without friction from the `inverse_dynamics` program: its outputs, or
     /// M q̈ + c + g assembled from M's upper triangle, c and g.
     fn inverse_dynamics(&self) -> Vec<f64> {
-        let (p, n) = (&self.d.programs, self.n);
-        let out = eval(&p.inverse_dynamics, &self.vars);
+        let (p, n) = (&self.d.programs, self.d.n());
+        let out = p.inverse_dynamics.eval(&self.vars);
         if p.inverse_dynamics_direct {
             return out;
         }
@@ -398,7 +386,7 @@ impl Check<'_> {
         gravity: &[f64],
         r: &Reference,
     ) -> Result<(), DeriveError> {
-        let (n, m, s) = (self.n, self.model, self.state);
+        let (n, m, s) = (self.d.n(), self.model, self.state);
         let e = |e: numeric::NumericError| DeriveError::Invalid(format!("{e}"));
         let tau = |q: &[f64], qd: &[f64]| -> Result<Vec<f64>, DeriveError> {
             let t = numeric::inverse_dynamics(m, q, qd, &s.qdd).map_err(e)?;
@@ -427,9 +415,8 @@ impl Check<'_> {
                 dtau_dqd[i * n + j] = (vp[i] - vm[i]) / (2.0 * hd);
             }
         }
-        let scale = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // The derivatives' natural scale is τ's (per unit of q or q̇).
-        let at = |x: &[f64]| scale(x).max(scale(&r.tau)).max(scale(&r.mass));
+        let at = |x: &[f64]| largest(x).max(largest(&r.tau)).max(largest(&r.mass));
         let (nn, t) = (n * n, DERIVATIVE_TOLERANCE);
         self.compare_scaled("∂τ/∂q", &inverse[..nn], &dtau_dq, at(&dtau_dq), t)?;
         self.compare_scaled("∂τ/∂q̇", &inverse[nn..2 * nn], &dtau_dqd, at(&dtau_dqd), t)?;
@@ -438,7 +425,7 @@ impl Check<'_> {
             "∂g/∂q",
             gravity,
             &dg_dq,
-            at(&dg_dq).max(scale(&r.gravity)),
+            at(&dg_dq).max(largest(&r.gravity)),
             t,
         )
     }
@@ -458,7 +445,7 @@ impl Check<'_> {
         scale: f64,
         tolerance: f64,
     ) -> Result<(), DeriveError> {
-        let n = self.n;
+        let n = self.d.n();
         // A quantity that is all but zero here (g of a horizontal arm) is compared on
         // the scale of the state's other quantities.
         let scale = scale.max(self.floor).max(f64::MIN_POSITIVE);
