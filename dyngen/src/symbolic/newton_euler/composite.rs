@@ -1,6 +1,6 @@
-//! M(q) by composite rigid bodies (CRBA) on the graded graph, under the functional L of
-//! the parent module: the inertia of links i…N is built once per link, instead of once
-//! per column as in ∂τ/∂q̈ (the unit-vector method), which grows as N² link terms.
+//! M(q) by composite rigid bodies (CRBA) on the graded graph, under the functional L:
+//! the inertia of links i…N is built once per link, instead of once per column as in
+//! ∂τ/∂q̈ (the unit-vector method), which grows as N² link terms.
 //!
 //! A body is (m, h, J): mass, first moment h = Σ m r and inertia J = Σ m(|r|²1 − r rᵀ)
 //! about a point P, in some frame. About the point P − r instead (every position
@@ -15,85 +15,106 @@
 //! (revolute) or f = m u, n = h × u (prismatic); M_jj = u·n (or u·f), and M_kj, k < j,
 //! is the same wrench carried down the chain as in the backward pass, with no link terms.
 
-use super::*;
+use super::backward::Wrench;
+use super::engine::Engine;
+use super::forward::forward_pass;
+use super::graded::{by_monomial, monomial_product, Graded, GradedVector, Monomial};
+use super::graph::{Graph, Id, ONE, ZERO};
+use super::hash::HashMap;
+use super::programs::{torques, Terms};
+use super::variants::smallest_program;
+use crate::model::{Convention, JointKind};
+use crate::symbolic::optimize::Program;
+use crate::symbolic::ring::Poly;
+use crate::symbolic::setup::{JointPolys, Setup};
 
 /// (m, h_x, h_y, h_z, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz).
 type Body<T> = [T; 10];
 
-/// J as a symmetric matrix index into the body's J entries.
-const J_AT: [[usize; 3]; 3] = [[4, 7, 8], [7, 5, 9], [8, 9, 6]];
+/// J as a symmetric matrix: the index of J_ab among a body's entries.
+const INERTIA_INDEX: [[usize; 3]; 3] = [[4, 7, 8], [7, 5, 9], [8, 9, 6]];
 
 /// Where a body under a shift comes from.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
-enum Src {
+enum BodySource {
     /// Standard DH: link i and its children, about O_i in frame i.
-    Base(usize),
+    Subtree(usize),
     /// Modified DH: the composite of links i…N rotated into frame i − 1, about O_i.
     Rotated(usize),
 }
 
-struct Crb<'a, 'b> {
-    ne: &'a mut Ne<'b>,
+/// The composite bodies C_i under the shifts asked for, memoised.
+struct CompositeBodies<'a, 'b> {
+    engine: &'a mut Engine<'b>,
     convention: Convention,
     /// ⁱ⁻¹R_i as nodes.
-    r: Vec<[[Id; 3]; 3]>,
-    offset: Vec<GV>,
-    own: Vec<Body<G>>,
+    rotation: Vec<[[Id; 3]; 3]>,
+    offset: Vec<GradedVector>,
+    /// Each link's own body about its frame's origin.
+    own: Vec<Body<Graded>>,
     /// The composite C_i under L_λ: standard DH about O_{i−1} in frame i, modified DH
     /// about O_i in frame i.
-    memo: HashMap<(usize, Mono), Body<Id>>,
-    src_memo: HashMap<(Src, Mono), Body<Id>>,
+    memo: HashMap<(usize, Monomial), Body<Id>>,
+    source_memo: HashMap<(BodySource, Monomial), Body<Id>>,
 }
 
 /// The single, unit-monomial part of a value that depends on no parameter; anything
 /// else (a parameter inside a rotation) marks the variant as unusable.
-fn grade0(ne: &mut Ne, x: &G) -> Id {
-    let unit = ne.zero_mono();
+fn parameter_free(engine: &mut Engine, x: &Graded) -> Id {
+    let unit = engine.unit_monomial();
     if x.keys().any(|m| *m != unit) {
-        ne.g.overflow = true;
+        engine.graph.overflow = true;
     }
     x.get(&unit).copied().unwrap_or(ZERO)
 }
 
 /// Link i's own body about its frame's origin: (m, m c, I_c + m(|c|²1 − c cᵀ)).
-fn own_body(ne: &mut Ne, j: &JointPolys) -> Body<G> {
-    let m = ne.lift(&j.mass);
-    let c: GV = [ne.lift(&j.com[0]), ne.lift(&j.com[1]), ne.lift(&j.com[2])];
-    let inertia: [G; 6] = std::array::from_fn(|k| ne.lift(&j.inertia[k]));
-    let h: GV = [ne.gmul(&m, &c[0]), ne.gmul(&m, &c[1]), ne.gmul(&m, &c[2])];
+fn own_body(engine: &mut Engine, j: &JointPolys) -> Body<Graded> {
+    let m = engine.lift(&j.mass);
+    let c: GradedVector = [
+        engine.lift(&j.com[0]),
+        engine.lift(&j.com[1]),
+        engine.lift(&j.com[2]),
+    ];
+    let inertia: [Graded; 6] = std::array::from_fn(|k| engine.lift(&j.inertia[k]));
+    let h: GradedVector = [
+        engine.product(&m, &c[0]),
+        engine.product(&m, &c[1]),
+        engine.product(&m, &c[2]),
+    ];
     // m c_a c_b = h_a c_b.
-    let p = |ne: &mut Ne, a: usize, b: usize| ne.gmul(&h[a], &c[b]);
-    let mut body: Body<G> = Default::default();
+    let p = |engine: &mut Engine, a: usize, b: usize| engine.product(&h[a], &c[b]);
+    let mut body: Body<Graded> = Default::default();
     body[0] = m.clone();
     body[1..4].clone_from_slice(&h);
     for a in 0..3 {
         let (b, d) = ((a + 1) % 3, (a + 2) % 3);
-        let pb = p(ne, b, b);
-        let pd = p(ne, d, d);
-        let s = ne.gadd(&pb, &pd);
-        body[4 + a] = ne.gadd(&inertia[a], &s);
+        let pb = p(engine, b, b);
+        let pd = p(engine, d, d);
+        let s = engine.sum(&pb, &pd);
+        body[4 + a] = engine.sum(&inertia[a], &s);
     }
     for (k, (a, b)) in [(0, 1), (0, 2), (1, 2)].into_iter().enumerate() {
-        let pab = p(ne, a, b);
-        body[7 + k] = ne.gsub(&inertia[3 + k], &pab);
+        let pab = p(engine, a, b);
+        body[7 + k] = engine.difference(&inertia[3 + k], &pab);
     }
     body
 }
 
-impl Crb<'_, '_> {
-    fn add_body(&mut self, x: &Body<Id>, y: &Body<Id>) -> Body<Id> {
-        std::array::from_fn(|k| self.ne.g.add(x[k], y[k]))
+impl CompositeBodies<'_, '_> {
+    fn add_bodies(&mut self, x: &Body<Id>, y: &Body<Id>) -> Body<Id> {
+        std::array::from_fn(|k| self.engine.graph.add(x[k], y[k]))
     }
 
     /// Link i's own body under L_λ.
-    fn own_at(&mut self, i: usize, lambda: &Mono) -> Body<Id> {
+    fn own_under(&mut self, i: usize, lambda: &Monomial) -> Body<Id> {
         let own = self.own[i].clone();
-        std::array::from_fn(|k| self.ne.apply(lambda, &own[k]))
+        std::array::from_fn(|k| self.engine.apply_shifted(lambda, &own[k]))
     }
 
     /// (m, R h, R J Rᵀ).
     fn rotate(&mut self, r: &[[Id; 3]; 3], b: &Body<Id>) -> Body<Id> {
-        let g = &mut self.ne.g;
+        let g = &mut self.engine.graph;
         let mut out = [ZERO; 10];
         out[0] = b[0];
         for a in 0..3 {
@@ -102,14 +123,18 @@ impl Crb<'_, '_> {
         // T = R J, then (T Rᵀ)_ab = T_a · R_b.
         let t: [[Id; 3]; 3] = std::array::from_fn(|a| {
             std::array::from_fn(|d| {
-                let col = [b[J_AT[0][d]], b[J_AT[1][d]], b[J_AT[2][d]]];
-                dot(g, &r[a], &col)
+                let column = [
+                    b[INERTIA_INDEX[0][d]],
+                    b[INERTIA_INDEX[1][d]],
+                    b[INERTIA_INDEX[2][d]],
+                ];
+                dot(g, &r[a], &column)
             })
         });
-        for (a, row) in J_AT.iter().enumerate() {
-            for (b2, &k) in row.iter().enumerate() {
-                if b2 >= a {
-                    out[k] = dot(g, &t[a], &r[b2]);
+        for (a, row) in INERTIA_INDEX.iter().enumerate() {
+            for (c, &k) in row.iter().enumerate() {
+                if c >= a {
+                    out[k] = dot(g, &t[a], &r[c]);
                 }
             }
         }
@@ -117,104 +142,114 @@ impl Crb<'_, '_> {
     }
 
     /// The unshifted body a shift reads.
-    fn source(&mut self, s: Src, lambda: &Mono) -> Body<Id> {
+    fn source(&mut self, s: BodySource, lambda: &Monomial) -> Body<Id> {
         let key = (s, lambda.clone());
-        if let Some(b) = self.src_memo.get(&key) {
+        if let Some(b) = self.source_memo.get(&key) {
             return *b;
         }
         let b = match s {
-            Src::Base(i) => {
-                let mut b = self.own_at(i, lambda);
+            BodySource::Subtree(i) => {
+                let mut b = self.own_under(i, lambda);
                 if i + 1 < self.own.len() {
                     let child = self.composite(i + 1, lambda);
-                    let r = self.r[i + 1];
-                    let rc = self.rotate(&r, &child);
-                    b = self.add_body(&b, &rc);
+                    let r = self.rotation[i + 1];
+                    let rotated = self.rotate(&r, &child);
+                    b = self.add_bodies(&b, &rotated);
                 }
                 b
             }
-            Src::Rotated(i) => {
+            BodySource::Rotated(i) => {
                 let child = self.composite(i, lambda);
-                let r = self.r[i];
+                let r = self.rotation[i];
                 self.rotate(&r, &child)
             }
         };
-        self.src_memo.insert(key, b);
+        self.source_memo.insert(key, b);
         b
     }
 
     /// The body of `s` under L_λ seen from the point −r (r graded).
-    fn shifted(&mut self, s: Src, r: &GV, lambda: &Mono) -> Body<Id> {
+    fn shifted(&mut self, s: BodySource, r: &GradedVector, lambda: &Monomial) -> Body<Id> {
         let mut out = self.source(s, lambda);
-        // Terms in h: 2(r·h)1 − r hᵀ − h rᵀ; and m r in h.
+        // m r in h; 2(r·h)1 − r hᵀ − h rᵀ in J.
         for (rho, rv) in &by_monomial(r) {
-            let b = self.source(s, &mono_add(lambda, rho));
-            let g = &mut self.ne.g;
+            let b = self.source(s, &monomial_product(lambda, rho));
+            let g = &mut self.engine.graph;
             for a in 0..3 {
-                let t = g.mul(rv[a], b[0]);
+                let t = g.multiply(rv[a], b[0]);
                 out[1 + a] = g.add(out[1 + a], t);
             }
             for a in 0..3 {
                 // Diagonal: 2 Σ_{c≠a} r_c h_c.
                 for c in [(a + 1) % 3, (a + 2) % 3] {
-                    let t = g.mul(rv[c], b[1 + c]);
+                    let t = g.multiply(rv[c], b[1 + c]);
                     let two = g.add(t, t);
                     out[4 + a] = g.add(out[4 + a], two);
                 }
             }
             for (k, (a, c)) in [(0, 1), (0, 2), (1, 2)].into_iter().enumerate() {
-                let x = g.mul(rv[a], b[1 + c]);
-                let y = g.mul(b[1 + a], rv[c]);
+                let x = g.multiply(rv[a], b[1 + c]);
+                let y = g.multiply(b[1 + a], rv[c]);
                 let s = g.add(x, y);
-                out[7 + k] = g.sub(out[7 + k], s);
+                out[7 + k] = g.subtract(out[7 + k], s);
             }
         }
-        // m(|r|²1 − r rᵀ), graded by μ = ρσ.
-        let prod = |ne: &mut Ne, a: usize, c: usize| ne.gmul(&r[a], &r[c]);
-        let mut k_terms: Vec<(usize, G, bool)> = Vec::new();
-        for a in 0..3 {
-            let (b2, d) = ((a + 1) % 3, (a + 2) % 3);
-            let x = prod(self.ne, b2, b2);
-            let y = prod(self.ne, d, d);
-            k_terms.push((4 + a, self.ne.gadd(&x, &y), true));
-        }
-        for (k, (a, c)) in [(0, 1), (0, 2), (1, 2)].into_iter().enumerate() {
-            k_terms.push((7 + k, prod(self.ne, a, c), false));
-        }
-        for (slot, kg, plus) in k_terms {
-            for (mu, x) in kg {
-                let m = self.source(s, &mono_add(lambda, &mu))[0];
-                let g = &mut self.ne.g;
-                let t = g.mul(x, m);
-                out[slot] = if plus {
-                    g.add(out[slot], t)
-                } else {
-                    g.sub(out[slot], t)
-                };
-            }
-        }
+        self.add_parallel_axis_terms(&mut out, s, r, lambda);
         out
     }
 
+    /// out += m(|r|²1 − r rᵀ), graded by μ = ρσ: each term reads the mass under L_λμ.
+    fn add_parallel_axis_terms(
+        &mut self,
+        out: &mut Body<Id>,
+        s: BodySource,
+        r: &GradedVector,
+        lambda: &Monomial,
+    ) {
+        let product = |engine: &mut Engine, a: usize, c: usize| engine.product(&r[a], &r[c]);
+        let mut terms: Vec<(usize, Graded, bool)> = Vec::new();
+        for a in 0..3 {
+            let (b, d) = ((a + 1) % 3, (a + 2) % 3);
+            let x = product(self.engine, b, b);
+            let y = product(self.engine, d, d);
+            terms.push((4 + a, self.engine.sum(&x, &y), true));
+        }
+        for (k, (a, c)) in [(0, 1), (0, 2), (1, 2)].into_iter().enumerate() {
+            terms.push((7 + k, product(self.engine, a, c), false));
+        }
+        for (slot, graded, plus) in terms {
+            for (mu, x) in graded {
+                let m = self.source(s, &monomial_product(lambda, &mu))[0];
+                let g = &mut self.engine.graph;
+                let t = g.multiply(x, m);
+                out[slot] = if plus {
+                    g.add(out[slot], t)
+                } else {
+                    g.subtract(out[slot], t)
+                };
+            }
+        }
+    }
+
     /// C_i under L_λ.
-    fn composite(&mut self, i: usize, lambda: &Mono) -> Body<Id> {
+    fn composite(&mut self, i: usize, lambda: &Monomial) -> Body<Id> {
         if let Some(b) = self.memo.get(&(i, lambda.clone())) {
             return *b;
         }
-        if !self.ne.useful(lambda) {
+        if !self.engine.divides_a_pivot(lambda) {
             return [ZERO; 10];
         }
         let b = match self.convention {
             Convention::Standard => {
                 let r = self.offset[i].clone();
-                self.shifted(Src::Base(i), &r, lambda)
+                self.shifted(BodySource::Subtree(i), &r, lambda)
             }
             Convention::Modified | Convention::General => {
-                let mut b = self.own_at(i, lambda);
+                let mut b = self.own_under(i, lambda);
                 if i + 1 < self.own.len() {
                     let p = self.offset[i + 1].clone();
-                    let c = self.shifted(Src::Rotated(i + 1), &p, lambda);
-                    b = self.add_body(&b, &c);
+                    let c = self.shifted(BodySource::Rotated(i + 1), &p, lambda);
+                    b = self.add_bodies(&b, &c);
                 }
                 b
             }
@@ -233,95 +268,111 @@ fn axis(convention: Convention, r: &[[Id; 3]; 3]) -> [Id; 3] {
     }
 }
 
+/// a × b.
 fn cross(g: &mut Graph, a: &[Id; 3], b: &[Id; 3]) -> [Id; 3] {
     std::array::from_fn(|k| {
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        let p = g.mul(a[i], b[j]);
-        let q = g.mul(a[j], b[i]);
-        g.sub(p, q)
+        let p = g.multiply(a[i], b[j]);
+        let q = g.multiply(a[j], b[i]);
+        g.subtract(p, q)
     })
 }
 
+/// a · b.
 fn dot(g: &mut Graph, a: &[Id; 3], b: &[Id; 3]) -> Id {
-    let mut acc = ZERO;
+    let mut sum = ZERO;
     for k in 0..3 {
-        let t = g.mul(a[k], b[k]);
-        acc = g.add(acc, t);
+        let t = g.multiply(a[k], b[k]);
+        sum = g.add(sum, t);
     }
-    acc
+    sum
 }
 
 /// The wrench of column j at level k under L_λ (no link terms below j).
 struct Column<'c, 'a, 'b> {
-    crb: &'c mut Crb<'a, 'b>,
+    bodies: &'c mut CompositeBodies<'a, 'b>,
     kinds: &'c [JointKind],
     j: usize,
-    memo: HashMap<(usize, Mono), Wrench>,
+    memo: HashMap<(usize, Monomial), Wrench>,
 }
 
 impl Column<'_, '_, '_> {
-    fn wrench(&mut self, k: usize, lambda: &Mono) -> Wrench {
+    fn wrench(&mut self, k: usize, lambda: &Monomial) -> Wrench {
         if let Some(w) = self.memo.get(&(k, lambda.clone())) {
             return *w;
         }
-        if !self.crb.ne.useful(lambda) {
+        if !self.bodies.engine.divides_a_pivot(lambda) {
             return ([ZERO; 3], [ZERO; 3]);
         }
-        let conv = self.crb.convention;
         let w = if k == self.j {
-            let b = self.crb.composite(k, lambda);
-            let u = axis(conv, &self.crb.r[k]);
-            let h = [b[1], b[2], b[3]];
-            let g = &mut self.crb.ne.g;
-            match self.kinds[k] {
-                JointKind::Revolute => {
-                    let f = cross(g, &u, &h);
-                    let n = std::array::from_fn(|a| {
-                        let row = [b[J_AT[a][0]], b[J_AT[a][1]], b[J_AT[a][2]]];
-                        dot(g, &row, &u)
-                    });
-                    (f, n)
-                }
-                JointKind::Prismatic => {
-                    let f = std::array::from_fn(|a| g.mul(b[0], u[a]));
-                    (f, cross(g, &h, &u))
-                }
-            }
+            self.unit_acceleration_wrench(k, lambda)
         } else {
-            let (cf, cn) = self.wrench(k + 1, lambda);
-            let r = self.crb.r[k + 1];
-            let g = &mut self.crb.ne.g;
-            let f: [Id; 3] = std::array::from_fn(|a| dot(g, &r[a], &cf));
-            let mut n: [Id; 3] = std::array::from_fn(|a| dot(g, &r[a], &cn));
-            // Standard DH: + r_k × f_k (to O_{k−1}); modified: + p_{k+1} × f_k.
-            let offset = match conv {
-                Convention::Standard => &self.crb.offset[k],
-                Convention::Modified | Convention::General => &self.crb.offset[k + 1],
-            };
-            for (rho, rv) in by_monomial(offset) {
-                let fr = if rho.iter().all(|e| *e == 0) {
-                    f
-                } else {
-                    self.wrench(k, &mono_add(lambda, &rho)).0
-                };
-                let g = &mut self.crb.ne.g;
-                let t = cross(g, &rv, &fr);
-                for a in 0..3 {
-                    n[a] = g.add(n[a], t[a]);
-                }
-            }
-            (f, n)
+            self.carried_down(k, lambda)
         };
         self.memo.insert((k, lambda.clone()), w);
         w
+    }
+
+    /// The wrench a unit q̈_k needs of the composite C_k: f = u × h, n = J u
+    /// (revolute) or f = m u, n = h × u (prismatic).
+    fn unit_acceleration_wrench(&mut self, k: usize, lambda: &Monomial) -> Wrench {
+        let b = self.bodies.composite(k, lambda);
+        let u = axis(self.bodies.convention, &self.bodies.rotation[k]);
+        let h = [b[1], b[2], b[3]];
+        let g = &mut self.bodies.engine.graph;
+        match self.kinds[k] {
+            JointKind::Revolute => {
+                let f = cross(g, &u, &h);
+                let n = std::array::from_fn(|a| {
+                    let row = [
+                        b[INERTIA_INDEX[a][0]],
+                        b[INERTIA_INDEX[a][1]],
+                        b[INERTIA_INDEX[a][2]],
+                    ];
+                    dot(g, &row, &u)
+                });
+                (f, n)
+            }
+            JointKind::Prismatic => {
+                let f = std::array::from_fn(|a| g.multiply(b[0], u[a]));
+                (f, cross(g, &h, &u))
+            }
+        }
+    }
+
+    /// Level k + 1's wrench in frame k, its moment moved to level k's point: standard
+    /// DH + r_k × f_k (to O_{k−1}), modified DH + p_{k+1} × f_k.
+    fn carried_down(&mut self, k: usize, lambda: &Monomial) -> Wrench {
+        let (cf, cn) = self.wrench(k + 1, lambda);
+        let r = self.bodies.rotation[k + 1];
+        let g = &mut self.bodies.engine.graph;
+        let f: [Id; 3] = std::array::from_fn(|a| dot(g, &r[a], &cf));
+        let mut n: [Id; 3] = std::array::from_fn(|a| dot(g, &r[a], &cn));
+        let offset = match self.bodies.convention {
+            Convention::Standard => &self.bodies.offset[k],
+            Convention::Modified | Convention::General => &self.bodies.offset[k + 1],
+        };
+        for (rho, rv) in by_monomial(offset) {
+            let fr = if rho.iter().all(|e| *e == 0) {
+                f
+            } else {
+                self.wrench(k, &monomial_product(lambda, &rho)).0
+            };
+            let g = &mut self.bodies.engine.graph;
+            let t = cross(g, &rv, &fr);
+            for a in 0..3 {
+                n[a] = g.add(n[a], t[a]);
+            }
+        }
+        (f, n)
     }
 }
 
 /// M(q) (N² outputs, row-major) by composite rigid bodies; `None` as for
 /// [`program`](super::program).
 pub fn mass_program(setup: &Setup, coefficients: &[Poly], a_start: usize) -> Option<Program> {
-    smallest(setup, coefficients, a_start, true, |ne| {
-        mass_outputs(ne, setup)
+    smallest_program(setup, coefficients, a_start, true, |engine| {
+        mass_outputs(engine, setup)
     })
 }
 
@@ -334,67 +385,81 @@ pub fn forward_program(setup: &Setup, coefficients: &[Poly], a_start: usize) -> 
         acceleration: false,
         gravity: true,
     };
-    smallest(setup, coefficients, a_start, true, |ne| {
-        let mut outs = mass_outputs(ne, setup);
-        let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, bias);
-        outs.extend(taus(ne, &links, setup.convention));
+    smallest_program(setup, coefficients, a_start, true, |engine| {
+        let mut outs = mass_outputs(engine, setup);
+        outs.extend(torques(engine, setup, bias));
         outs
     })
 }
 
-/// The N² entries of M by composite rigid bodies, in `ne`'s graph.
-fn mass_outputs(ne: &mut Ne, setup: &Setup) -> Vec<Id> {
+/// The composite bodies of the arm: the rotations and offsets of a forward pass
+/// without velocity, acceleration or gravity (the only parts used), and each link's
+/// own body.
+fn composite_bodies<'a, 'b>(engine: &'a mut Engine<'b>, setup: &Setup) -> CompositeBodies<'a, 'b> {
     let none = Terms {
         velocity: false,
         acceleration: false,
         gravity: false,
     };
-    let kinds: Vec<JointKind> = setup.joints.iter().map(|j| j.kind).collect();
-    // The forward pass without velocity, acceleration or gravity: only the rotations
-    // and offsets are used.
-    let links = forward(ne, &setup.joints, &setup.gravity, setup.convention, none);
-    let n = links.len();
-    let r: Vec<[[Id; 3]; 3]> = links
+    let links = forward_pass(
+        engine,
+        &setup.joints,
+        &setup.gravity,
+        setup.convention,
+        none,
+    );
+    let rotation: Vec<[[Id; 3]; 3]> = links
         .iter()
-        .map(|l| std::array::from_fn(|a| std::array::from_fn(|b| grade0(ne, &l.r[a][b]))))
+        .map(|l| {
+            std::array::from_fn(|a| {
+                std::array::from_fn(|b| parameter_free(engine, &l.rotation[a][b]))
+            })
+        })
         .collect();
     let offset = links.iter().map(|l| l.offset.clone()).collect();
-    let own = setup.joints.iter().map(|j| own_body(ne, j)).collect();
-    let rotors: Vec<Option<G>> = setup
-        .joints
-        .iter()
-        .map(|j| j.rotor.as_ref().map(|p| ne.lift(p)))
-        .collect();
-    let mut crb = Crb {
-        ne,
+    let own = setup.joints.iter().map(|j| own_body(engine, j)).collect();
+    CompositeBodies {
+        engine,
         convention: setup.convention,
-        r,
+        rotation,
         offset,
         own,
         memo: HashMap::default(),
-        src_memo: HashMap::default(),
-    };
-    let unit = crb.ne.zero_mono();
+        source_memo: HashMap::default(),
+    }
+}
+
+/// The N² entries of M by composite rigid bodies, in `engine`'s graph.
+fn mass_outputs(engine: &mut Engine, setup: &Setup) -> Vec<Id> {
+    let kinds: Vec<JointKind> = setup.joints.iter().map(|j| j.kind).collect();
+    let n = kinds.len();
+    let mut bodies = composite_bodies(engine, setup);
+    let rotors: Vec<Option<Graded>> = setup
+        .joints
+        .iter()
+        .map(|j| j.rotor.as_ref().map(|p| bodies.engine.lift(p)))
+        .collect();
+    let unit = bodies.engine.unit_monomial();
     let mut m = vec![ZERO; n * n];
     for j in 0..n {
-        let mut col = Column {
-            crb: &mut crb,
+        let mut column = Column {
+            bodies: &mut bodies,
             kinds: &kinds,
             j,
             memo: HashMap::default(),
         };
         for k in (0..=j).rev() {
-            let (f, nn) = col.wrench(k, &unit);
-            let u = axis(setup.convention, &col.crb.r[k]);
-            let g = &mut col.crb.ne.g;
+            let (f, nn) = column.wrench(k, &unit);
+            let u = axis(setup.convention, &column.bodies.rotation[k]);
+            let g = &mut column.bodies.engine.graph;
             let mut e = match kinds[k] {
                 JointKind::Revolute => dot(g, &u, &nn),
                 JointKind::Prismatic => dot(g, &u, &f),
             };
             if k == j {
-                if let Some(jr) = &rotors[j] {
-                    let x = col.crb.ne.apply(&unit, jr);
-                    e = col.crb.ne.g.add(e, x);
+                if let Some(rotor) = &rotors[j] {
+                    let x = column.bodies.engine.apply_shifted(&unit, rotor);
+                    e = column.bodies.engine.graph.add(e, x);
                 }
             }
             m[k * n + j] = e;

@@ -7,26 +7,23 @@
 //! The recursion builds sums in the order its formulas are written, e.g.
 //! `a₁ − (x + …) + a₁₀ − a₃₄` with the x part late: three dependent additions after x
 //! where one suffices, `(a₁ + a₁₀ − a₃₄) − x`. Every maximal sum (sums used only
-//! inside it opened into signed terms, [`Graph::sum_leaves`], as [`super::factored`]
-//! does) is rebuilt by a Huffman-like rule: repeatedly combine the two terms that are
-//! ready first (but a product with a term that is not a product while there is one,
-//! so that it stays fusable), and kept as written where that is not earlier. "Ready"
-//! is an estimate from a latency model: an addition 2 cycles, a multiplication or a
-//! fused multiply–add 4, a sine or cosine [`TRIG`] (the vectorised kernel of
-//! [`crate::trig`]), every other input 0. A product used only in the sum is counted
-//! as fused into it (`emit` fuses such products): it joins a partial sum at
-//! max(partial, factors) + 4. On a build without FMA (the SSE2 path) the products are
-//! not fused and the model is off; measured there, the result is mixed (README).
+//! inside it opened into signed terms, [`Graph::sum_leaves`], as
+//! [`factored`](super::factor::factored) does) is rebuilt by a Huffman-like rule:
+//! repeatedly combine the two terms that are ready first, but a product with a term
+//! that is not a product while there is one, so that it stays fusable; and the sum is
+//! kept as written where that is not earlier. "Ready" is an estimate from a latency
+//! model: an addition 2 cycles, a multiplication or a fused multiply–add 4, a sine or
+//! cosine [`TRIG`] (the vectorised kernel of [`crate::trig`]), every other input 0. A
+//! product used only in the sum is counted as fused into it (`emit` fuses such
+//! products): it joins a partial sum at max(partial, factors) + 4. A build without
+//! FMA (the SSE2 path) does not fuse the products, and the model does not describe it.
 //!
 //! The number of operations is unchanged (a sum of n terms still takes n − 1 binary
-//! operations; [`super::best_form`] keeps the old form should it ever be smaller);
-//! the rounding of the sums changes, as any reordering does. Measured on the Stanford
-//! arm: the model's longest chain of τ went from 202 to 130 cycles, of M from 110 to
-//! 82; τ and M took about 0.92× the time, in 885 instructions instead of 898 (τ) with
-//! every product fused as before (pairing products freely gave a chain of 112 cycles
-//! but 915 instructions, 18 fewer fused products, and no faster).
+//! operations, and the variant search keeps the form as built should it ever be
+//! smaller); the rounding of the sums changes, as any reordering does.
 
-use super::*;
+use super::graph::{Graph, Id, Node, ZERO};
+use super::hash::HashMap;
 
 /// Cycles of an addition or subtraction.
 const ADD: u32 = 2;
@@ -40,32 +37,32 @@ const TRIG: u32 = 40;
 pub(super) fn reassociate(g: &Graph, outs: &[Id], trig: usize) -> (Graph, Vec<Id>) {
     let uses = g.uses(outs);
     let mut r = Rebuild {
-        g,
+        old: g,
         uses,
         // Differences in the orientation asked for: the old graph's shared ones are
         // rebuilt once, and a canonical orientation would leave signs where the new
         // order cannot absorb them.
-        ng: Graph::new(false),
+        new: Graph::new(false),
         memo: HashMap::default(),
         ready: HashMap::default(),
         trig,
     };
-    let nouts = outs
+    let new_outs = outs
         .iter()
         .map(|o| {
             let id = r.rebuild(*o);
             // An output cannot absorb a sign: −(b − a) there (differences are built
             // in one orientation) is a − b.
-            match r.ng.nodes[id.0 as usize] {
-                Node::Neg(x) => match r.ng.nodes[x.0 as usize] {
-                    Node::Sub(p, q) => r.ng.intern(Node::Sub(q, p)),
+            match r.new.nodes[id.index()] {
+                Node::Negation(x) => match r.new.nodes[x.index()] {
+                    Node::Difference(p, q) => r.new.intern(Node::Difference(q, p)),
                     _ => id,
                 },
                 _ => id,
             }
         })
         .collect();
-    (r.ng, nouts)
+    (r.new, new_outs)
 }
 
 /// When the sum of two terms is ready, each given as (time, whether it is a product
@@ -97,13 +94,17 @@ impl Term {
     }
 }
 
+/// The rebuilding of a graph with its sums reassociated.
 struct Rebuild<'a> {
-    g: &'a Graph,
+    old: &'a Graph,
+    /// Readers per node of the old graph ([`Graph::uses`]).
     uses: Vec<u32>,
-    ng: Graph,
+    new: Graph,
+    /// The new node of each old one rebuilt.
     memo: HashMap<Id, Id>,
     /// Estimated ready times of the new graph's nodes.
     ready: HashMap<Id, u32>,
+    /// The variables below this index are sines and cosines.
     trig: usize,
 }
 
@@ -113,19 +114,19 @@ impl Rebuild<'_> {
         if let Some(t) = self.ready.get(&id) {
             return *t;
         }
-        let t = match self.ng.nodes[id.0 as usize] {
-            Node::Const(_) => 0,
-            Node::Var(v) => {
+        let t = match self.new.nodes[id.index()] {
+            Node::Constant(_) => 0,
+            Node::Variable(v) => {
                 if v < self.trig {
                     TRIG
                 } else {
                     0
                 }
             }
-            Node::Mul(a, b) => self.ready(a).max(self.ready(b)) + MUL,
-            Node::Add(a, b) | Node::Sub(a, b) => self.ready(a).max(self.ready(b)) + ADD,
+            Node::Product(a, b) => self.ready(a).max(self.ready(b)) + MUL,
+            Node::Sum(a, b) | Node::Difference(a, b) => self.ready(a).max(self.ready(b)) + ADD,
             // Absorbed by the sum or product around it, as a rule.
-            Node::Neg(a) => self.ready(a),
+            Node::Negation(a) => self.ready(a),
         };
         self.ready.insert(id, t);
         t
@@ -135,19 +136,19 @@ impl Rebuild<'_> {
         if let Some(x) = self.memo.get(&id) {
             return *x;
         }
-        let out = match self.g.nodes[id.0 as usize].clone() {
-            Node::Const(r) => self.ng.konst(Some(r)),
-            Node::Var(v) => self.ng.var(v),
-            Node::Mul(a, b) => {
+        let out = match self.old.nodes[id.index()].clone() {
+            Node::Constant(r) => self.new.constant(Some(r)),
+            Node::Variable(v) => self.new.variable(v),
+            Node::Product(a, b) => {
                 let (a, b) = (self.rebuild(a), self.rebuild(b));
-                self.ng.mul(a, b)
+                self.new.multiply(a, b)
             }
-            Node::Add(..) | Node::Sub(..) | Node::Neg(_) => {
-                let leaves = self.g.sum_leaves(&self.uses, id);
+            Node::Sum(..) | Node::Difference(..) | Node::Negation(_) => {
+                let leaves = self.old.sum_leaves(&self.uses, id);
                 let mut terms = Vec::with_capacity(leaves.len());
                 for (leaf, plus) in leaves {
-                    let term = match self.g.nodes[leaf.0 as usize] {
-                        Node::Mul(x, y) if self.uses[leaf.0 as usize] == 1 => {
+                    let term = match self.old.nodes[leaf.index()] {
+                        Node::Product(x, y) if self.uses[leaf.index()] == 1 => {
                             let (x, y) = (self.rebuild(x), self.rebuild(y));
                             let at = self.ready(x).max(self.ready(y));
                             Term {
@@ -187,26 +188,26 @@ impl Rebuild<'_> {
     /// The sum at `id` rebuilt in its own order (its leaves through [`Self::rebuild`]),
     /// with the model's times.
     fn as_written(&mut self, id: Id, top: bool) -> Id {
-        if !self.g.opens(&self.uses, id, top) {
+        if !self.old.opens(&self.uses, id, top) {
             return self.rebuild(id);
         }
-        let out = match self.g.nodes[id.0 as usize] {
-            Node::Add(a, b) | Node::Sub(a, b) => {
-                let minus = matches!(self.g.nodes[id.0 as usize], Node::Sub(..));
+        let out = match self.old.nodes[id.index()] {
+            Node::Sum(a, b) | Node::Difference(a, b) => {
+                let minus = matches!(self.old.nodes[id.index()], Node::Difference(..));
                 let (ta, ea) = self.written_term(a);
                 let (tb, eb) = self.written_term(b);
                 let at = joined(ta, tb);
                 let node = if minus {
-                    self.ng.sub(ea, eb)
+                    self.new.subtract(ea, eb)
                 } else {
-                    self.ng.add(ea, eb)
+                    self.new.add(ea, eb)
                 };
                 self.ready.entry(node).or_insert(at);
                 node
             }
-            Node::Neg(a) => {
+            Node::Negation(a) => {
                 let x = self.as_written(a, false);
-                self.ng.neg(x)
+                self.new.negate(x)
             }
             _ => self.rebuild(id),
         };
@@ -215,11 +216,11 @@ impl Rebuild<'_> {
 
     /// An operand of a sum as written: ((time, fused product?), node).
     fn written_term(&mut self, id: Id) -> ((u32, bool), Id) {
-        match self.g.nodes[id.0 as usize] {
-            Node::Mul(x, y) if self.uses[id.0 as usize] == 1 => {
+        match self.old.nodes[id.index()] {
+            Node::Product(x, y) if self.uses[id.index()] == 1 => {
                 let (x, y) = (self.rebuild(x), self.rebuild(y));
                 let at = self.ready(x).max(self.ready(y));
-                ((at, true), self.ng.mul(x, y))
+                ((at, true), self.new.multiply(x, y))
             }
             _ => {
                 let node = self.as_written(id, false);
@@ -231,7 +232,7 @@ impl Rebuild<'_> {
     /// The node of a term (a fused product as its product).
     fn node(&mut self, t: &Term) -> Id {
         match t.factors {
-            Some((x, y)) => self.ng.mul(x, y),
+            Some((x, y)) => self.new.multiply(x, y),
             None => t.node,
         }
     }
@@ -258,10 +259,10 @@ impl Rebuild<'_> {
             let at = joined((a.at, a.factors.is_some()), (b.at, b.factors.is_some()));
             let (na, nb) = (self.node(&a), self.node(&b));
             let (plus, node) = match (a.plus, b.plus) {
-                (true, true) => (true, self.ng.add(na, nb)),
-                (false, false) => (false, self.ng.add(na, nb)),
-                (true, false) => (true, self.ng.sub(na, nb)),
-                (false, true) => (true, self.ng.sub(nb, na)),
+                (true, true) => (true, self.new.add(na, nb)),
+                (false, false) => (false, self.new.add(na, nb)),
+                (true, false) => (true, self.new.subtract(na, nb)),
+                (false, true) => (true, self.new.subtract(nb, na)),
             };
             // The model's time, not the node's recursive estimate: the node may be
             // shared, and its fused products are counted as fused.
@@ -278,7 +279,7 @@ impl Rebuild<'_> {
         if last.plus {
             node
         } else {
-            self.ng.neg(node)
+            self.new.negate(node)
         }
     }
 }
@@ -289,31 +290,33 @@ mod tests {
 
     /// The value of `id` with variable v = `vars[v]` (small integers: exact in f64).
     fn eval(g: &Graph, id: Id, vars: &[f64]) -> f64 {
-        match g.nodes[id.0 as usize] {
-            Node::Const(r) => r.to_f64(),
-            Node::Var(v) => vars[v],
-            Node::Add(a, b) => eval(g, a, vars) + eval(g, b, vars),
-            Node::Sub(a, b) => eval(g, a, vars) - eval(g, b, vars),
-            Node::Mul(a, b) => eval(g, a, vars) * eval(g, b, vars),
-            Node::Neg(a) => -eval(g, a, vars),
+        match g.nodes[id.index()] {
+            Node::Constant(r) => r.to_f64(),
+            Node::Variable(v) => vars[v],
+            Node::Sum(a, b) => eval(g, a, vars) + eval(g, b, vars),
+            Node::Difference(a, b) => eval(g, a, vars) - eval(g, b, vars),
+            Node::Product(a, b) => eval(g, a, vars) * eval(g, b, vars),
+            Node::Negation(a) => -eval(g, a, vars),
         }
     }
 
     /// The model's time of `id` (products fused into the sum that reads them not
     /// modelled: an upper bound) and its number of operations.
     fn depth(g: &Graph, id: Id, trig: usize) -> u32 {
-        match g.nodes[id.0 as usize] {
-            Node::Const(_) => 0,
-            Node::Var(v) => {
+        match g.nodes[id.index()] {
+            Node::Constant(_) => 0,
+            Node::Variable(v) => {
                 if v < trig {
                     TRIG
                 } else {
                     0
                 }
             }
-            Node::Mul(a, b) => depth(g, a, trig).max(depth(g, b, trig)) + MUL,
-            Node::Add(a, b) | Node::Sub(a, b) => depth(g, a, trig).max(depth(g, b, trig)) + ADD,
-            Node::Neg(a) => depth(g, a, trig) + ADD,
+            Node::Product(a, b) => depth(g, a, trig).max(depth(g, b, trig)) + MUL,
+            Node::Sum(a, b) | Node::Difference(a, b) => {
+                depth(g, a, trig).max(depth(g, b, trig)) + ADD
+            }
+            Node::Negation(a) => depth(g, a, trig) + ADD,
         }
     }
 
@@ -322,15 +325,15 @@ mod tests {
         let mut stack = outs.to_vec();
         let mut n = 0;
         while let Some(id) = stack.pop() {
-            if std::mem::replace(&mut seen[id.0 as usize], true) {
+            if std::mem::replace(&mut seen[id.index()], true) {
                 continue;
             }
-            match g.nodes[id.0 as usize] {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+            match g.nodes[id.index()] {
+                Node::Sum(a, b) | Node::Difference(a, b) | Node::Product(a, b) => {
                     n += 1;
                     stack.extend([a, b]);
                 }
-                Node::Neg(a) => {
+                Node::Negation(a) => {
                     n += 1;
                     stack.push(a);
                 }
@@ -344,21 +347,21 @@ mod tests {
     #[test]
     fn late_terms_join_last_and_values_and_counts_stay() {
         let mut g = Graph::new(false);
-        let (s, c) = (g.var(0), g.var(1));
-        let a: Vec<Id> = (2..8).map(|v| g.var(v)).collect();
+        let (s, c) = (g.variable(0), g.variable(1));
+        let a: Vec<Id> = (2..8).map(|v| g.variable(v)).collect();
         // a₂ − s·c + a₃ + a₄ − a₅, written in that order: the late product s·c first.
-        let sc = g.mul(s, c);
-        let t = g.sub(a[0], sc);
+        let sc = g.multiply(s, c);
+        let t = g.subtract(a[0], sc);
         let t = g.add(t, a[1]);
         let t = g.add(t, a[2]);
-        let out1 = g.sub(t, a[3]);
+        let out1 = g.subtract(t, a[3]);
         // (c·a₆ + a₇) · s + a₂, with a shared difference used twice.
-        let ca = g.mul(c, a[4]);
+        let ca = g.multiply(c, a[4]);
         let u = g.add(ca, a[5]);
-        let us = g.mul(u, s);
-        let d = g.sub(a[0], a[1]);
+        let us = g.multiply(u, s);
+        let d = g.subtract(a[0], a[1]);
         let out2 = g.add(us, a[0]);
-        let out3 = g.mul(d, d);
+        let out3 = g.multiply(d, d);
         let outs = [out1, out2, out3];
         let (ng, nouts) = reassociate(&g, &outs, 2);
         assert_eq!(ops(&ng, &nouts), ops(&g, &outs));
@@ -383,23 +386,23 @@ mod tests {
     #[test]
     fn products_stay_fusable() {
         let mut g = Graph::new(false);
-        let (s, c) = (g.var(0), g.var(1));
-        let a: Vec<Id> = (2..7).map(|v| g.var(v)).collect();
+        let (s, c) = (g.variable(0), g.variable(1));
+        let a: Vec<Id> = (2..7).map(|v| g.variable(v)).collect();
         // s·a₂ + c·a₃ + s·a₄ + c·a₅ + a₆: four products ready at once, one plain term.
-        let mut t = g.mul(s, a[0]);
+        let mut t = g.multiply(s, a[0]);
         for (k, f) in [(1, c), (2, s), (3, c)] {
-            let p = g.mul(f, a[k]);
+            let p = g.multiply(f, a[k]);
             t = g.add(t, p);
         }
         let out = g.add(t, a[4]);
         let (ng, nouts) = reassociate(&g, &[out], 2);
         assert_eq!(ops(&ng, &nouts), ops(&g, &[out]));
-        let is_mul = |id: &Id| matches!(ng.nodes[id.0 as usize], Node::Mul(..));
+        let is_mul = |id: &Id| matches!(ng.nodes[id.index()], Node::Product(..));
         // Over the result's nodes (the sum as written is built too, and left unused).
         let mut stack = nouts.clone();
         let mut sums = 0;
         while let Some(id) = stack.pop() {
-            if let Node::Add(x, y) | Node::Sub(x, y) = ng.nodes[id.0 as usize] {
+            if let Node::Sum(x, y) | Node::Difference(x, y) = ng.nodes[id.index()] {
                 assert!(
                     !(is_mul(&x) && is_mul(&y)),
                     "two products added: {x:?}, {y:?}"
@@ -418,17 +421,17 @@ mod tests {
     #[test]
     fn signs_survive_and_outputs_take_no_negation() {
         let mut g = Graph::new(true);
-        let s = g.var(0);
-        let a: Vec<Id> = (2..6).map(|v| g.var(v)).collect();
-        let n1 = g.neg(a[0]);
-        let t = g.sub(n1, s);
-        let t = g.sub(t, a[1]);
-        let out1 = g.sub(t, a[2]);
-        let out2 = g.sub(a[3], a[0]);
+        let s = g.variable(0);
+        let a: Vec<Id> = (2..6).map(|v| g.variable(v)).collect();
+        let n1 = g.negate(a[0]);
+        let t = g.subtract(n1, s);
+        let t = g.subtract(t, a[1]);
+        let out1 = g.subtract(t, a[2]);
+        let out2 = g.subtract(a[3], a[0]);
         let outs = [out1, out2];
         let (ng, nouts) = reassociate(&g, &outs, 2);
         assert!(ops(&ng, &nouts) <= ops(&g, &outs));
-        assert!(!matches!(ng.nodes[nouts[1].0 as usize], Node::Neg(_)));
+        assert!(!matches!(ng.nodes[nouts[1].index()], Node::Negation(_)));
         for k in 0..20 {
             let vars: Vec<f64> = (0..6).map(|v| ((v * 5 + k) % 9) as f64 - 4.0).collect();
             for (o, n) in outs.iter().zip(&nouts) {

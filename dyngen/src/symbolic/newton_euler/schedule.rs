@@ -1,22 +1,20 @@
-//! The order in which [`super::lower`] emits a program's operations. The compiler
-//! keeps much of it, and the order decides how many values are alive at once: with
-//! more than the CPU's registers, each extra one is stored to the stack and loaded
-//! back. A Newton–Euler program holds every link's forward-pass values until the
-//! backward pass reads them, so on a 6-joint arm dozens are alive against 16
-//! registers.
+//! The order in which [`lower`](super::lower::lower) emits a program's operations,
+//! from its graph and the joints its nodes depend on. The compiler keeps much of the
+//! order, and the order decides how many values are alive at once: with more than
+//! the CPU's registers, each extra one is stored to the stack and loaded back. A
+//! Newton–Euler program holds every link's forward-pass values until the backward
+//! pass reads them, so on a 6-joint arm dozens are alive against 16 registers.
 //!
 //! Two orders are built and the one with the lower [`spill_cost`] is kept: depth
 //! first from the outputs (operands just before their first use), and the same stage
 //! by stage ([`staged`]), which finishes link i's own wrench while its kinematic
-//! products are fresh. The estimate is Belady's optimal eviction on 16 registers, not
-//! the compiler's allocator (whose scheduler also moves instructions), so it only
-//! ranks the two orders. Measured on the Stanford arm (callgrind, x86-64-v3 build):
-//! staged, τ takes 864 instructions instead of 876 and C q̇ 757 instead of 799;
-//! for M it would take 484 instead of 477, and the estimate picks depth first there.
+//! products are fresh. Which is better depends on the program. The estimate is
+//! Belady's optimal eviction on 16 registers, not the compiler's allocator (whose
+//! scheduler also moves instructions), so it only ranks the orders.
 
 #[cfg(test)]
-use super::ZERO;
-use super::{Graph, Id, Node};
+use super::graph::ZERO;
+use super::graph::{Graph, Id, Node};
 
 /// Each node's stage: the last joint (1-based) whose sine, cosine, q, q̇ or q̈ it
 /// depends on, 0 for none. Emitting stage by stage completes link i's kinematics and
@@ -27,12 +25,12 @@ pub(super) fn staged(g: &Graph, joints: usize) -> Vec<usize> {
     // Operands are interned before the nodes that use them.
     for (i, node) in g.nodes.iter().enumerate() {
         stage[i] = match node {
-            Node::Var(v) if *v < 5 * joints => v % joints + 1,
-            Node::Var(_) | Node::Const(_) => 0,
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
-                stage[a.0 as usize].max(stage[b.0 as usize])
+            Node::Variable(v) if *v < 5 * joints => v % joints + 1,
+            Node::Variable(_) | Node::Constant(_) => 0,
+            Node::Sum(a, b) | Node::Difference(a, b) | Node::Product(a, b) => {
+                stage[a.index()].max(stage[b.index()])
             }
-            Node::Neg(a) => stage[a.0 as usize],
+            Node::Negation(a) => stage[a.index()],
         };
     }
     stage
@@ -50,7 +48,7 @@ pub(super) fn emission_order(g: &Graph, outs: &[Id], stage: &[usize]) -> Vec<usi
         for o in outs {
             let mut stack: Vec<(Id, bool)> = vec![(*o, false)];
             while let Some((id, expanded)) = stack.pop() {
-                let i = id.0 as usize;
+                let i = id.index();
                 if expanded {
                     if stage[i] <= s && !placed[i] {
                         placed[i] = true;
@@ -64,12 +62,12 @@ pub(super) fn emission_order(g: &Graph, outs: &[Id], stage: &[usize]) -> Vec<usi
                 seen[i] = true;
                 stack.push((id, true));
                 match g.nodes[i] {
-                    Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                    Node::Sum(a, b) | Node::Difference(a, b) | Node::Product(a, b) => {
                         stack.push((b, false));
                         stack.push((a, false));
                     }
-                    Node::Neg(a) => stack.push((a, false)),
-                    Node::Const(_) | Node::Var(_) => {}
+                    Node::Negation(a) => stack.push((a, false)),
+                    Node::Constant(_) | Node::Variable(_) => {}
                 }
             }
         }
@@ -87,14 +85,14 @@ const REGISTERS: usize = 16;
 /// from memory and take no register; the outputs are read at the end.
 pub(super) fn spill_cost(g: &Graph, order: &[usize], outs: &[Id]) -> usize {
     let operands = |i: usize| -> [Option<usize>; 2] {
-        let op = |x: &Id| match g.nodes[x.0 as usize] {
-            Node::Const(_) | Node::Var(_) => None,
-            _ => Some(x.0 as usize),
+        let op = |x: &Id| match g.nodes[x.index()] {
+            Node::Constant(_) | Node::Variable(_) => None,
+            _ => Some(x.index()),
         };
         match &g.nodes[i] {
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => [op(a), op(b)],
-            Node::Neg(a) => [op(a), None],
-            Node::Const(_) | Node::Var(_) => [None, None],
+            Node::Sum(a, b) | Node::Difference(a, b) | Node::Product(a, b) => [op(a), op(b)],
+            Node::Negation(a) => [op(a), None],
+            Node::Constant(_) | Node::Variable(_) => [None, None],
         }
     };
     // Use positions of every node, in order; the outputs at the end.
@@ -105,7 +103,7 @@ pub(super) fn spill_cost(g: &Graph, order: &[usize], outs: &[Id]) -> usize {
         }
     }
     for o in outs {
-        uses[o.0 as usize].push(order.len());
+        uses[o.index()].push(order.len());
     }
     // Per node, the index of its first use not yet passed (positions only grow).
     let mut cursor = vec![0usize; g.nodes.len()];
@@ -148,7 +146,7 @@ pub(super) fn spill_cost(g: &Graph, order: &[usize], outs: &[Id]) -> usize {
         }
         // Operands used for the last time free their registers.
         regs.retain(|r| next_use(*r, k, &mut cursor) != usize::MAX);
-        if !matches!(g.nodes[i], Node::Const(_) | Node::Var(_)) {
+        if !matches!(g.nodes[i], Node::Constant(_) | Node::Variable(_)) {
             take(i, &mut regs, &mut cursor);
         }
     }
@@ -169,16 +167,16 @@ mod tests {
         let mut stack = outs.to_vec();
         let mut live = vec![false; g.nodes.len()];
         while let Some(id) = stack.pop() {
-            let i = id.0 as usize;
+            let i = id.index();
             if std::mem::replace(&mut live[i], true) {
                 continue;
             }
             assert_ne!(at[i], usize::MAX, "live node {i} not placed");
-            if let Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) = g.nodes[i] {
-                assert!(at[a.0 as usize] < at[i] && at[b.0 as usize] < at[i]);
+            if let Node::Sum(a, b) | Node::Difference(a, b) | Node::Product(a, b) = g.nodes[i] {
+                assert!(at[a.index()] < at[i] && at[b.index()] < at[i]);
                 stack.extend([a, b]);
-            } else if let Node::Neg(a) = g.nodes[i] {
-                assert!(at[a.0 as usize] < at[i]);
+            } else if let Node::Negation(a) = g.nodes[i] {
+                assert!(at[a.index()] < at[i]);
                 stack.push(a);
             }
         }
@@ -193,27 +191,27 @@ mod tests {
     /// shared by the three, and D_j a sum of joint 2's terms (the deeper links).
     fn two_stage_graph(products: usize) -> (Graph, Vec<Id>) {
         let mut g = Graph::new(false);
-        let joint1: Vec<Id> = [0, 2, 4, 6, 8].iter().map(|&v| g.var(v)).collect();
-        let joint2: Vec<Id> = [1, 3, 5, 7, 9].iter().map(|&v| g.var(v)).collect();
+        let joint1: Vec<Id> = [0, 2, 4, 6, 8].iter().map(|&v| g.variable(v)).collect();
+        let joint2: Vec<Id> = [1, 3, 5, 7, 9].iter().map(|&v| g.variable(v)).collect();
         let xs: Vec<Id> = (0..products)
             .map(|k| {
-                let x = g.mul(joint1[k % 5], joint1[(k / 5 + k + 1) % 5]);
-                g.mul(x, joint1[(k + 2) % 5])
+                let x = g.multiply(joint1[k % 5], joint1[(k / 5 + k + 1) % 5]);
+                g.multiply(x, joint1[(k + 2) % 5])
             })
             .collect();
         let mut out = None;
         for j in 0..3 {
             let mut e = ZERO;
             for (k, x) in xs.iter().enumerate() {
-                let a = g.var(10 + j * products + k);
-                let t = g.mul(a, *x);
+                let a = g.variable(10 + j * products + k);
+                let t = g.multiply(a, *x);
                 e = g.add(e, t);
             }
             // D_j: a balanced sum of 64 products, 7 registers deep.
             let mut level: Vec<Id> = (0..64)
                 .map(|i| {
-                    let a = g.var(10 + 3 * products + 64 * j + i);
-                    g.mul(joint2[i % 5], a)
+                    let a = g.variable(10 + 3 * products + 64 * j + i);
+                    g.multiply(joint2[i % 5], a)
                 })
                 .collect();
             while level.len() > 1 {
@@ -232,13 +230,13 @@ mod tests {
     fn stages_are_the_last_joint_read() {
         let mut g = Graph::new(false);
         // Joints 1 and 2 of two: s₁ = 0, s₂ = 1, c₁ = 2, …, q̈₂ = 9; a coefficient 10.
-        let (s1, c2, qdd2, a) = (g.var(0), g.var(3), g.var(9), g.var(10));
-        let x = g.mul(s1, a);
-        let y = g.mul(c2, s1);
+        let (s1, c2, qdd2, a) = (g.variable(0), g.variable(3), g.variable(9), g.variable(10));
+        let x = g.multiply(s1, a);
+        let y = g.multiply(c2, s1);
         let z = g.add(x, qdd2);
-        let w = g.neg(a);
+        let w = g.negate(a);
         let stages = staged(&g, 2);
-        let stage = |id: Id| stages[id.0 as usize];
+        let stage = |id: Id| stages[id.index()];
         assert_eq!([stage(s1), stage(c2), stage(qdd2), stage(a)], [1, 2, 2, 0]);
         assert_eq!([stage(x), stage(y), stage(z), stage(w)], [1, 2, 2, 0]);
     }
@@ -249,7 +247,7 @@ mod tests {
     fn both_orders_are_topological_and_staged_goes_by_joint() {
         let (mut g, outs) = two_stage_graph(12);
         // A dead node: never placed.
-        let v = g.var(0);
+        let v = g.variable(0);
         g.add(v, v);
         let stages = staged(&g, 2);
         let plain = emission_order(&g, &outs, &vec![0; g.nodes.len()]);
@@ -274,8 +272,8 @@ mod tests {
         let n = 40;
         let products: Vec<Id> = (0..n)
             .map(|k| {
-                let (x, y) = (g.var(2 * k), g.var(2 * k + 1));
-                g.mul(x, y)
+                let (x, y) = (g.variable(2 * k), g.variable(2 * k + 1));
+                g.multiply(x, y)
             })
             .collect();
         let mut sums = Vec::new();
@@ -284,7 +282,7 @@ mod tests {
             acc = g.add(acc, *p);
             sums.push(acc);
         }
-        let idx = |id: &Id| id.0 as usize;
+        let idx = |id: &Id| id.index();
         let interleaved: Vec<usize> = std::iter::once(idx(&products[0]))
             .chain(
                 products[1..]
