@@ -11,6 +11,7 @@
 //! canonical form in which equal quantities are equal polynomials.
 
 use super::spec::Ratio;
+use super::{DeriveError, PolyData, Term};
 use crate::model::JointKind;
 use std::sync::Arc;
 use symbolica::prelude::*;
@@ -164,6 +165,39 @@ impl Layout {
         p.reduce(&self.relations)
     }
 
+    /// The stage-2 ring: this ring's joint variables, then a₁…a_K as the tail.
+    pub fn in_coefficients(&self, k: usize) -> Layout {
+        let a_names: Vec<String> = (1..=k).map(|k| format!("a{k}")).collect();
+        Layout::new(&self.kinds, &a_names, &[], "s2")
+    }
+
+    /// The terms of `p` that depend on a joint variable: `p` up to a constant, where
+    /// the tail (parameters) counts as constant.
+    pub fn joint_terms(&self, p: &Poly) -> Poly {
+        let mut out = self.zero();
+        for term in p {
+            if term.exponents[..self.tail].iter().any(|e| *e > 0) {
+                let mono = self
+                    .zero()
+                    .monomial(term.coefficient.clone(), term.exponents.to_vec());
+                out = &out + &mono;
+            }
+        }
+        out
+    }
+
+    /// A polynomial in the tail variables alone as plain data in those variables
+    /// (variable index − [`Layout::tail`]).
+    pub fn plain_in_tail(&self, p: &Poly) -> Result<PolyData, DeriveError> {
+        let mut d = plain(p)?;
+        for t in &mut d.terms {
+            for v in &mut t.vars {
+                v.0 -= self.tail;
+            }
+        }
+        Ok(d)
+    }
+
     /// ∂p/∂q_i, reduced: for a revolute joint c_i ∂p/∂s_i − s_i ∂p/∂c_i.
     pub fn d_dq(&self, p: &Poly, i: usize) -> Poly {
         match self.kinds[i] {
@@ -175,6 +209,31 @@ impl Layout {
             JointKind::Prismatic => p.derivative(self.q(i)),
         }
     }
+}
+
+/// `p` as plain data: its terms in Symbolica's order, each coefficient as a [`Ratio`]
+/// ([`ratio_of`]).
+pub fn plain(p: &Poly) -> Result<PolyData, DeriveError> {
+    let mut terms = Vec::with_capacity(p.nterms());
+    for t in p {
+        let coeff = ratio_of(t.coefficient).ok_or_else(|| {
+            DeriveError::TooLarge("a coefficient is outside the range of f64 and i128".into())
+        })?;
+        let vars = t
+            .exponents
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| **e > 0)
+            .map(|(i, e)| (i, *e))
+            .collect();
+        terms.push(Term { coeff, vars });
+    }
+    Ok(PolyData { terms })
+}
+
+/// Plain data of every polynomial of `ps`, in order ([`plain`]).
+pub fn plain_all(ps: &[Poly]) -> Result<Vec<PolyData>, DeriveError> {
+    ps.iter().map(plain).collect()
 }
 
 /// |c| to about an ulp (∞ beyond 2⁷⁴): for comparing the sizes of exact coefficients.

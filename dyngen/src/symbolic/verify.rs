@@ -11,7 +11,7 @@
 
 use super::setup::TailVar;
 use super::spec::{Elementary, Expr, JointSpec, RobotSpec};
-use super::{Derivation, DeriveError, PolyData};
+use super::{Derivation, DeriveError, InverseDynamics, PolyData};
 use crate::model::{self, JointKind, Link, Model};
 use crate::numeric;
 
@@ -310,11 +310,11 @@ impl Check<'_> {
     /// τ without friction from the `inverse_dynamics` program: its outputs, or
     /// M q̈ + c + g assembled from M's upper triangle, c and g.
     fn inverse_dynamics(&self) -> Vec<f64> {
-        let (p, n) = (&self.d.programs, self.d.n());
-        let out = p.inverse_dynamics.eval(&self.vars);
-        if p.inverse_dynamics_direct {
-            return out;
-        }
+        let n = self.d.n();
+        let out = match &self.d.programs.inverse_dynamics {
+            InverseDynamics::Direct(p) => return p.eval(&self.vars),
+            InverseDynamics::Parts(p) => p.eval(&self.vars),
+        };
         let upper = n * (n + 1) / 2;
         let entry = |i: usize, j: usize| {
             let (i, j) = if i <= j { (i, j) } else { (j, i) };

@@ -197,8 +197,9 @@ fn friction_item(d: &Derivation, body: &TokenStream) -> TokenStream {
     }
 }
 
-/// Every body; `lap` marks the derivation-time steps (`DYNGEN_TIMING`).
-pub(super) fn bodies(d: &Derivation, model: &Ident, lap: &dyn Fn(&str)) -> Bodies {
+/// Every body; the emission's step "function bodies" (`DYNGEN_TIMING`) ends before the
+/// regressor's.
+pub(super) fn bodies(d: &Derivation, model: &Ident) -> Bodies {
     let monomial = monomial_requested();
     let [mass, gravity, coriolis, coriolis_vector, inverse_dynamics] = if monomial {
         monomial_bodies(d)
@@ -213,7 +214,7 @@ pub(super) fn bodies(d: &Derivation, model: &Ident, lap: &dyn Fn(&str)) -> Bodie
         |o, _| vector(o),
     );
     let forward = forward_body(d, model);
-    lap("function bodies");
+    super::super::timing::lap("function bodies");
     let regressor = match &d.programs.regressor {
         Some(prog) if !monomial => program_body(d, prog, &["q", "qd", "qdd"], |o, used| {
             regressor_with_friction(d, o, used)
@@ -247,7 +248,7 @@ fn program_bodies(d: &Derivation) -> [TokenStream; 5] {
         program_body(d, &pr.coriolis_vector, &["q", "qd", "a"], |o, _| vector(o)),
         program_body(
             d,
-            &pr.inverse_dynamics,
+            pr.inverse_dynamics.program(),
             &["q", "qd", "qdd", "a"],
             |o, used| tau_from_program(d, o, used),
         ),
@@ -265,7 +266,7 @@ fn tau_from_program(d: &Derivation, o: &[TokenStream], used: &mut BTreeSet<usize
     let mut fb = Body::new(&vi);
     let fr: Vec<TokenStream> = d.friction.iter().map(|p| fb.linear(p, a_start)).collect();
     used.extend(fb.used.iter().copied());
-    if d.programs.inverse_dynamics_direct {
+    if let super::super::InverseDynamics::Direct(_) = d.programs.inverse_dynamics {
         let tau: Vec<TokenStream> = (0..n)
             .map(|i| {
                 let t = &o[i];

@@ -28,7 +28,7 @@ pub mod program;
 pub mod solve;
 pub mod trait_impl;
 
-use super::Derivation;
+use super::{timing, Derivation};
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
@@ -46,25 +46,17 @@ pub struct Names {
 
 /// All generated items of one model.
 pub fn emit(d: &Derivation, names: &Names) -> TokenStream {
-    let lap_start = std::time::Instant::now();
-    let lap = |what: &str| {
-        if std::env::var_os("DYNGEN_TIMING").is_some() {
-            eprintln!(
-                "dyngen:   emit, {what}: {:.3} s",
-                lap_start.elapsed().as_secs_f64()
-            );
-        }
-    };
+    let _timed = timing::begin(timing::Phase::Emission);
     let Names {
         model,
         params,
         vis,
         attrs,
     } = names;
-    let bodies = functions::bodies(d, model, &lap);
-    lap("regressor and energies");
+    let bodies = functions::bodies(d, model);
+    timing::lap("regressor and energies");
     let formulas = formulas::Formulas::render(d);
-    lap("formulas (text and LaTeX)");
+    timing::lap("formulas (text and LaTeX)");
     let coefficients = coefficients::Coefficients::new(d);
     let functions::Functions {
         dynamics,

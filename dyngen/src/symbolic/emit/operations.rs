@@ -4,7 +4,7 @@
 //! the Newton–Euler form gives τ directly).
 
 use super::super::optimize::{Op, Program, Slot};
-use super::super::{Derivation, PolyData, Term};
+use super::super::{Derivation, InverseDynamics, PolyData, Term};
 use super::derivatives::d_dvar;
 use super::functions::expanded_regressor_entries;
 use crate::model::JointKind;
@@ -23,11 +23,8 @@ type Measured<'p> = (&'static str, (usize, usize), &'p Program, (usize, usize));
 pub(super) fn table(d: &Derivation) -> Vec<Row> {
     let n = d.n();
     let pr = &d.programs;
-    let tau_extra = if pr.inverse_dynamics_direct {
-        (0, 0)
-    } else {
-        (n * n, n * n + n)
-    };
+    let direct = matches!(pr.inverse_dynamics, InverseDynamics::Direct(_));
+    let tau_extra = if direct { (0, 0) } else { (n * n, n * n + n) };
     let friction_counts = {
         let (m, a) = naive_counts(&d.friction);
         let entries = d.friction.iter().filter(|f| !f.terms.is_empty()).count();
@@ -51,12 +48,8 @@ pub(super) fn table(d: &Derivation) -> Vec<Row> {
         (
             "inverse_dynamics",
             naive_counts(&d.tau),
-            &pr.inverse_dynamics,
-            if pr.inverse_dynamics_direct {
-                friction_counts
-            } else {
-                tau_extra
-            },
+            pr.inverse_dynamics.program(),
+            if direct { friction_counts } else { tau_extra },
         ),
     ];
     let nle_expanded = {
