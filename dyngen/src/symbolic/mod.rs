@@ -5,7 +5,7 @@
 //!
 //! The data flow, one module a step:
 //! 1. the description is parsed and validated into a [`spec::RobotSpec`]
-//!    ([`crate::syntax`], before this module); [`derive`] (`pipeline`) runs the rest;
+//!    ([`crate::syntax`], before this module); [`derive()`] (`pipeline`) runs the rest;
 //! 2. [`setup`]: the polynomial [`ring`] (s_i, c_i, q_i, q̇_i, q̈_i, sign q̇_i, then the
 //!    model's parameters) and every joint's values in it, constant angles made exact;
 //! 3. [`kinematics`]: the moving frames (ω_i, v_i, p_ci), general (URDF) joints placed by

@@ -1,11 +1,13 @@
 //! The polynomial ring the derivation works in, and the few operations on it that
-//! know about joints: the Pythagorean reduction and the derivative in q_i.
+//! know about joints: the Pythagorean reduction and the derivative in q_i; the stage-2
+//! ring of the dynamic coefficients; polynomials as plain data ([`plain`]).
 //!
 //! Variables, in this (lexicographic) order:
 //! s₁…s_N, c₁…c_N (sin/cos of revolute joint variables), q₁…q_N (prismatic joint
-//! variables), q̇₁…q̇_N, q̈₁…q̈_N, sign(q̇₁)…sign(q̇_N), then the "tail": sines and cosines of constant angles
-//! that are not multiples of π/2, π where it enters a length, and the model's
-//! parameters (stage 1), or the dynamic coefficients a₁…a_K (stage 2).
+//! variables), q̇₁…q̇_N, q̈₁…q̈_N, sign(q̇₁)…sign(q̇_N), then the "tail": sines and
+//! cosines of constant angles that are not multiples of π/2, π where it enters a
+//! length, and the model's parameters (stage 1), or the dynamic coefficients a₁…a_K
+//! (stage 2, [`Layout::in_coefficients`]).
 //! Putting s_i before c_i makes s_i² the leading term of s_i² + c_i² − 1, so
 //! reduction modulo these relations leaves every s_i with degree at most one — a
 //! canonical form in which equal quantities are equal polynomials.
