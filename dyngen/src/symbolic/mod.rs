@@ -16,12 +16,12 @@
 //!    `expansion`, stage 2: M, g, U in the a_k, C by Christoffel symbols, c = C q̇, τ, T;
 //! 6. [`newton_euler`]: customised Newton–Euler programs in the a_k (τ, c, g, c + g, M
 //!    by composite rigid bodies, C, forward dynamics, the regressor, the derivatives);
-//! 7. [`optimize`]: programs of the expanded closed forms; `programs` keeps, for each
-//!    function, the smaller of the two;
+//! 7. [`optimize`]: programs of the expanded closed forms; `programs` chooses one
+//!    program for each function (the smaller, where both forms are built);
 //! 8. `verify`: every program and closed form against [`crate::numeric`] on the same
 //!    robot: nothing unchecked is emitted;
-//! 9. [`emit`] (called on the [`Derivation`]): straight-line Rust; [`readable`] and
-//!    [`text`] write the formulas for people.
+//! 9. [`emit`], which the macro and the command-line tool call on the [`Derivation`]:
+//!    straight-line Rust; [`readable`] and [`text`] write the formulas for people.
 //!
 //! The result is plain data ([`Derivation`], no Symbolica types). `budget` bounds the
 //! steps, `timing` reports their times (`DYNGEN_TIMING`); all Symbolica work runs inside

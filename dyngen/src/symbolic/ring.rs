@@ -34,8 +34,8 @@ pub struct Layout {
     pub kinds: Vec<JointKind>,
     /// Display names of all variables, in order.
     pub names: Vec<String>,
-    /// The tail: the variables after the joints' (parameters, π, sin/cos of angles; or the a_k).
-    /// Index of the first tail variable.
+    /// Index of the first tail variable: the tail is the variables after the joints'
+    /// (parameters, π, sin/cos of angles; or the a_k).
     pub tail: usize,
     /// Pairs (sin, cos) of tail variables tied by sin² + cos² = 1.
     pub trig_pairs: Vec<(usize, usize)>,
