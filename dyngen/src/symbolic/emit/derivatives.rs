@@ -5,7 +5,7 @@
 use super::super::optimize::Program;
 use super::super::{Derivation, DerivativePrograms, PolyData, Term};
 use super::body::{matrix, var_ident, vector, Body};
-use super::dispatch::{worth_dispatching, Ty};
+use super::dispatch::{worth_dispatching, Dispatcher, Item};
 use super::program::program_body;
 use super::solve::{
     forward_inputs, ldlt_factor, ldlt_inverse, ldlt_substitute, mass_pattern, Pattern,
@@ -15,113 +15,90 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 use std::collections::BTreeSet;
 
-/// One generated function: name, doc, arguments, return type, body, the functions it
-/// calls ([`super::functions::items`]'s dispatching closure).
-/// The last argument, where given, decides whether it has a copy (a group's choice).
-pub(super) type Emit<'a> = dyn FnMut(&str, &str, &[(&str, Ty)], Ty, &TokenStream, &[&str], Option<bool>) -> TokenStream
-    + 'a;
+/// The doc of `inverse_dynamics_with_derivatives`.
+const WITH_DERIVATIVES_DOC: &str = "(τ, ∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈) in one program: the \
+     derivatives share the Newton–Euler recursion's work with τ.";
+/// The doc of `inverse_dynamics_derivatives`.
+const INVERSE_DERIVATIVES_DOC: &str = "(∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈), entry (i, j) = \
+     ∂τ_i/∂x_j (∂τ/∂q̈ is M(q)); friction's ∂/∂q̇ is F_v on the diagonal.";
+/// The doc of `gravity_derivative`.
+const GRAVITY_DERIVATIVE_DOC: &str = "∂g/∂q, the Hessian of the potential energy \
+     (symmetric): the static torque's stiffness, for gravity compensation and static \
+     calibration.";
+/// The doc of `forward_dynamics_factored`.
+const FACTORED_DOC: &str = "q̈ as `forward_dynamics` computes it, with M's LDLᵀ \
+     factorisation (`dyngen::Ldlt`: `solve`, `solve_matrix`, `inverse`) for further solves \
+     against the same M; an error when M is not positive definite for these numbers.";
+/// The doc of `forward_dynamics_derivatives`.
+const FORWARD_DERIVATIVES_DOC: &str = "q̈ = M⁻¹ (τ − C q̇ − g − friction) with ∂q̈/∂q = \
+     −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇ (at that q̈) and ∂q̈/∂τ = M⁻¹, M factored once (an \
+     unrolled LDLᵀ); an error when M is not positive definite for these numbers.";
 
-/// The derivative functions, where the derivation has their programs.
-pub(super) fn items(d: &Derivation, model: &Ident, f: &mut Emit) -> TokenStream {
+/// The derivative functions, where the derivation has their programs, one row of a
+/// table per function, in emission order.
+///
+/// One body holds the derivative program, `inverse_dynamics_with_derivatives`: the
+/// others call that public (dispatched) function, which LLVM does not inline, so the
+/// program, most of a large model's build time, is compiled twice (baseline and AVX2
+/// copy) instead of once more for every caller. The τ it computes besides costs a few
+/// per cent of its time.
+pub(super) fn items(d: &Derivation, model: &Ident, functions: &mut Dispatcher) -> TokenStream {
     let Some(pr) = &d.programs.derivatives else {
         return TokenStream::new();
     };
-    let n = d.n();
-    let k = d.k();
+    let (n, k) = (d.n(), d.k());
     let vn = quote!(::dyngen::nalgebra::SVector<T, #n>);
     let vk = quote!(::dyngen::nalgebra::SVector<T, #k>);
     let mnn = quote!(::dyngen::nalgebra::SMatrix<T, #n, #n>);
     let pair = quote!((#mnn, #mnn));
     let triple = quote!((#vn, #mnn, #mnn));
+    let factored =
+        quote!(::core::result::Result<(#vn, ::dyngen::Ldlt<T, #n>), ::dyngen::NotPositiveDefinite>);
     let fwd = quote!(::core::result::Result<::dyngen::ForwardDerivatives<T, #n>, ::dyngen::NotPositiveDefinite>);
-    let (q, qd, qdd, a) = (("q", &vn), ("qd", &vn), ("qdd", &vn), ("a", &vk));
-    let (inverse, factored_fn, forward) = (
-        inverse_body(d, &pr.inverse),
-        factored_body(d, model),
-        forward_body(d, model),
+    let (q, qd, qdd, tau, a) = (
+        ("q", &vn),
+        ("qd", &vn),
+        ("qdd", &vn),
+        ("tau", &vn),
+        ("a", &vk),
     );
+    let inverse = inverse_body(d, &pr.inverse);
+    let factored_fn = factored_body(d, model);
+    let forward = forward_body(d, model);
+    let derivatives = quote! {
+        let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, qdd, a);
+        (dq, dqd)
+    };
+    let gravity = gravity_body(d, pr);
     // `forward_dynamics_derivatives` computes with its own body and the results of
     // `forward_dynamics_factored` and `inverse_dynamics_with_derivatives`: the three
     // have a copy or none, so its results come from one instruction set (what an
     // x86-64-v3 build computes, or what the baseline does), not a mixture. The two
-    // programs decide: they hold most of the work, and a copy costs a call (on the
-    // cylindrical arm ∂τ takes 10 ns, and its own products alone would be worth one).
+    // programs decide: they hold most of the work, and where they are small a copy's
+    // call costs more than it saves, even where the third's own products alone would
+    // be worth one.
     let group = worth_dispatching(&inverse) || worth_dispatching(&factored_fn);
-    // What `forward_dynamics_factored` calls without a forward program of its own; the
-    // group follows those functions' copies together.
+    // What `forward_dynamics_factored` calls without a forward program of its own: the
+    // group has a copy where those functions have one.
     let factored_calls: &[&str] = if d.programs.forward.is_none() {
         &["inverse_dynamics", "mass_matrix"]
     } else {
         &[]
     };
-    let mut out = TokenStream::new();
-    // One body holds the derivative program: the other functions call the public
-    // (dispatched) function, which LLVM does not inline, so the program is compiled
-    // twice (baseline and AVX2 copy) instead of six times. For the Panda the six
-    // copies took 400 s of release build; the τ this one computes besides costs a few
-    // per cent of its time.
-    out.extend(f(
-        "inverse_dynamics_with_derivatives",
-        "(τ, ∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈) in one program: the derivatives share the \
-         Newton–Euler recursion's work with τ.",
-        &[q, qd, qdd, a],
-        &triple,
-        &inverse,
-        factored_calls,
-        Some(group),
-    ));
-    out.extend(f(
-        "inverse_dynamics_derivatives",
-        "(∂τ/∂q, ∂τ/∂q̇) at (q, q̇, q̈), entry (i, j) = ∂τ_i/∂x_j (∂τ/∂q̈ is M(q)); \
-         friction's ∂/∂q̇ is F_v on the diagonal.",
-        &[q, qd, qdd, a],
-        &pair,
-        &quote! {
-            let (_, dq, dqd) = #model::inverse_dynamics_with_derivatives(q, qd, qdd, a);
-            (dq, dqd)
-        },
+    #[rustfmt::skip]
+    let emitted = functions.emit(&[
+        Item::new("inverse_dynamics_with_derivatives", WITH_DERIVATIVES_DOC, &[q, qd, qdd, a], &triple, &inverse)
+            .calls(factored_calls).group(group),
         // Its results are that function's: it has a copy where that one has.
-        &["inverse_dynamics_with_derivatives"],
-        None,
-    ));
-    out.extend(f(
-        "gravity_derivative",
-        "∂g/∂q, the Hessian of the potential energy (symmetric): the static torque's \
-         stiffness, for gravity compensation and static calibration.",
-        &[q, a],
-        &mnn,
-        &gravity_body(d, pr),
-        &[],
-        None,
-    ));
-    let factored =
-        quote!(::core::result::Result<(#vn, ::dyngen::Ldlt<T, #n>), ::dyngen::NotPositiveDefinite>);
-    out.extend(f(
-        "forward_dynamics_factored",
-        "q̈ as `forward_dynamics` computes it, with M's LDLᵀ factorisation \
-         (`dyngen::Ldlt`: `solve`, `solve_matrix`, `inverse`) for further solves against \
-         the same M; an error when M is not positive definite for these numbers.",
-        &[q, qd, ("tau", &vn), a],
-        &factored,
-        &factored_fn,
-        factored_calls,
-        Some(group),
-    ));
-    out.extend(f(
-        "forward_dynamics_derivatives",
-        "q̈ = M⁻¹ (τ − C q̇ − g − friction) with ∂q̈/∂q = −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇ \
-         (at that q̈) and ∂q̈/∂τ = M⁻¹, M factored once (an unrolled LDLᵀ); an error when M \
-         is not positive definite for these numbers.",
-        &[q, qd, ("tau", &vn), a],
-        &fwd,
-        &forward,
-        &[
-            "forward_dynamics_factored",
-            "inverse_dynamics_with_derivatives",
-        ],
-        Some(group),
-    ));
-    out
+        Item::new("inverse_dynamics_derivatives", INVERSE_DERIVATIVES_DOC, &[q, qd, qdd, a], &pair, &derivatives)
+            .calls(&["inverse_dynamics_with_derivatives"]),
+        Item::new("gravity_derivative", GRAVITY_DERIVATIVE_DOC, &[q, a], &mnn, &gravity),
+        Item::new("forward_dynamics_factored", FACTORED_DOC, &[q, qd, tau, a], &factored, &factored_fn)
+            .calls(factored_calls).group(group),
+        Item::new("forward_dynamics_derivatives", FORWARD_DERIVATIVES_DOC, &[q, qd, tau, a], &fwd, &forward)
+            .calls(&["forward_dynamics_factored", "inverse_dynamics_with_derivatives"]).group(group),
+    ]);
+    emitted
 }
 
 /// The outputs of the inverse program (∂τ/∂q, ∂τ/∂q̇, τ, without friction) as the

@@ -2,13 +2,14 @@
 //! nonlinear effects, τ, friction, the energies, the regressor Y and the forward
 //! dynamics. Each comes from its optimised program (Symbolica's evaluator or the
 //! Newton–Euler form, lowered by [`super::program`]); `DYNGEN_EMITTER=monomial` asks for
-//! the monomial-CSE bodies of [`super::body`] instead (kept for comparison).
+//! the monomial-CSE bodies of [`super::body`] instead (kept for comparison). [`items`]
+//! puts each body in its function, one row of a table per function.
 
 use super::super::{Derivation, PolyData, Term};
 use super::body::{
     by_coefficient, finish, matrix, rectangular, symmetric, tlit, var_ident, vector, Body,
 };
-use super::dispatch::{dispatched, Ty};
+use super::dispatch::{Dispatcher, Item};
 use super::formulas::Formulas;
 use super::program::program_body;
 use super::solve::{forward_inputs, ldlt_solve, mass_pattern};
@@ -38,7 +39,7 @@ pub(super) fn monomial_requested() -> bool {
 }
 
 /// The generated dynamics functions, each `name` over any scalar `T` with its `__name`
-/// body ([`dispatched`]), and the names of those with an AVX2 and FMA copy.
+/// body ([`Dispatcher`]), and the names of those with an AVX2 and FMA copy.
 pub(super) struct Functions {
     /// In the model's first `impl` block: M, C, c, g, the nonlinear effects, τ.
     pub dynamics: TokenStream,
@@ -48,7 +49,24 @@ pub(super) struct Functions {
     pub dispatched: Vec<String>,
 }
 
-/// Each function's signature and documentation around its body.
+/// The doc of `nonlinear_effects`.
+const NONLINEAR_EFFECTS_DOC: &str = "The nonlinear effects C(q, q̇) q̇ + g(q), without \
+     friction (τ at q̈ = 0 less friction; the bias term of computed-torque control), in \
+     one program.";
+/// The doc of `inverse_dynamics`.
+const INVERSE_DYNAMICS_DOC: &str = "τ = M(q) q̈ + C(q, q̇) q̇ + g(q).";
+/// The doc of `kinetic_energy`.
+const KINETIC_ENERGY_DOC: &str = "Kinetic energy T = ½ q̇ᵀ M(q) q̇.";
+/// The doc of `potential_energy`.
+const POTENTIAL_ENERGY_DOC: &str = "Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.";
+/// The doc of `regressor`.
+const REGRESSOR_DOC: &str = "The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.";
+/// The doc of `forward_dynamics`.
+const FORWARD_DYNAMICS_DOC: &str = "Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an \
+     allocation-free LDLᵀ solve; an error when M is not positive definite for these numbers.";
+
+/// Each function's signature and documentation around its body, one row of a table per
+/// function, in emission order.
 pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formulas) -> Functions {
     let (n, k) = (d.n(), d.k());
     let scalar = quote!(T);
@@ -57,131 +75,46 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
     let mnn = quote!(::dyngen::nalgebra::SMatrix<T, #n, #n>);
     let mnk = quote!(::dyngen::nalgebra::SMatrix<T, #n, #k>);
     let fwd = quote!(::core::result::Result<::dyngen::nalgebra::SVector<T, #n>, ::dyngen::NotPositiveDefinite>);
-    let mut with_copy: Vec<String> = Vec::new();
-    // `calls`: the other generated functions the body runs (with its `cpu`, or through
-    // their public, dispatched entry); it gets a copy where one of them has one, so
-    // `CPU_DISPATCHED` names every function whose results come from a copy. Otherwise
-    // `group`, where given, decides instead of the body (functions whose results are
-    // combined take a copy together).
-    let mut f = |name: &str,
-                 doc: &str,
-                 args: &[(&str, Ty)],
-                 ret: Ty,
-                 body: &TokenStream,
-                 calls: &[&str],
-                 group: Option<bool>| {
-        let inherits = calls.iter().any(|c| with_copy.iter().any(|w| w == c));
-        let copy = inherits.then_some(true).or(group);
-        let (tokens, worth) = dispatched(model, name, doc, args, ret, body, copy);
-        if worth {
-            with_copy.push(name.to_string());
-        }
-        tokens
+    let (q, qd, qdd, tau, a) = (
+        ("q", &vn),
+        ("qd", &vn),
+        ("qdd", &vn),
+        ("tau", &vn),
+        ("a", &vk),
+    );
+    let (mass_doc, coriolis_doc) = (formulas.mass_doc(n), formulas.coriolis_matrix_doc(n));
+    let (vector_doc, gravity_doc) = (formulas.coriolis_vector_doc(), formulas.gravity_doc());
+    // Without a program of its own, forward dynamics runs these two.
+    let forward_calls: &[&str] = if d.programs.forward.is_none() {
+        &["inverse_dynamics", "mass_matrix"]
+    } else {
+        &[]
     };
-    let (q, qd, qdd, a) = (("q", &vn), ("qd", &vn), ("qdd", &vn), ("a", &vk));
-    let mut dynamics = TokenStream::new();
-    dynamics.extend(f(
-        "mass_matrix",
-        &formulas.mass_doc(n),
-        &[q, a],
-        &mnn,
-        &b.mass,
-        &[],
-        None,
-    ));
-    dynamics.extend(f(
-        "coriolis_matrix",
-        &formulas.coriolis_matrix_doc(n),
-        &[q, qd, a],
-        &mnn,
-        &b.coriolis,
-        &[],
-        None,
-    ));
-    dynamics.extend(f(
-        "coriolis_vector",
-        &formulas.coriolis_vector_doc(),
-        &[q, qd, a],
-        &vn,
-        &b.coriolis_vector,
-        &[],
-        None,
-    ));
-    dynamics.extend(f(
-        "gravity",
-        &formulas.gravity_doc(),
-        &[q, a],
-        &vn,
-        &b.gravity,
-        &[],
-        None,
-    ));
-    dynamics.extend(f(
-        "nonlinear_effects",
-        "The nonlinear effects C(q, q̇) q̇ + g(q), without friction (τ at q̈ = 0 less \
-         friction; the bias term of computed-torque control), in one program.",
-        &[q, qd, a],
-        &vn,
-        &b.nonlinear_effects,
-        &[],
-        None,
-    ));
-    dynamics.extend(f(
-        "inverse_dynamics",
-        "τ = M(q) q̈ + C(q, q̇) q̇ + g(q).",
-        &[q, qd, qdd, a],
-        &vn,
-        &b.inverse_dynamics,
-        &[],
-        None,
-    ));
+    let mut functions = Dispatcher::new(model);
+    #[rustfmt::skip]
+    let dynamics = functions.emit(&[
+        Item::new("mass_matrix", &mass_doc, &[q, a], &mnn, &b.mass),
+        Item::new("coriolis_matrix", &coriolis_doc, &[q, qd, a], &mnn, &b.coriolis),
+        Item::new("coriolis_vector", &vector_doc, &[q, qd, a], &vn, &b.coriolis_vector),
+        Item::new("gravity", &gravity_doc, &[q, a], &vn, &b.gravity),
+        Item::new("nonlinear_effects", NONLINEAR_EFFECTS_DOC, &[q, qd, a], &vn, &b.nonlinear_effects),
+        Item::new("inverse_dynamics", INVERSE_DYNAMICS_DOC, &[q, qd, qdd, a], &vn, &b.inverse_dynamics),
+    ]);
+    #[rustfmt::skip]
+    let energies_to_forward = functions.emit(&[
+        Item::new("kinetic_energy", KINETIC_ENERGY_DOC, &[q, qd, a], &scalar, &b.kinetic),
+        Item::new("potential_energy", POTENTIAL_ENERGY_DOC, &[q, a], &scalar, &b.potential),
+        Item::new("regressor", REGRESSOR_DOC, &[q, qd, qdd], &mnk, &b.regressor),
+        Item::new("forward_dynamics", FORWARD_DYNAMICS_DOC, &[q, qd, tau, a], &fwd, &b.forward)
+            .calls(forward_calls),
+    ]);
     let mut more = friction_item(d, &b.friction);
-    more.extend(f(
-        "kinetic_energy",
-        "Kinetic energy T = ½ q̇ᵀ M(q) q̇.",
-        &[q, qd, a],
-        &scalar,
-        &b.kinetic,
-        &[],
-        None,
-    ));
-    more.extend(f(
-        "potential_energy",
-        "Potential energy U(q) = −Σ m_i g₀ᵀ p_ci, up to a constant.",
-        &[q, a],
-        &scalar,
-        &b.potential,
-        &[],
-        None,
-    ));
-    more.extend(f(
-        "regressor",
-        "The regressor Y(q, q̇, q̈): τ = Y a, column k the multiplier of a_k.",
-        &[q, qd, qdd],
-        &mnk,
-        &b.regressor,
-        &[],
-        None,
-    ));
-    more.extend(f(
-        "forward_dynamics",
-        "Forward dynamics q̈ = M⁻¹ (τ − C q̇ − g − friction) by an allocation-free LDLᵀ \
-         solve; an error when M is not positive definite for these numbers.",
-        &[q, qd, ("tau", &vn), a],
-        &fwd,
-        &b.forward,
-        if d.programs.forward.is_none() {
-            &["inverse_dynamics", "mass_matrix"]
-        } else {
-            &[]
-        },
-        None,
-    ));
-    more.extend(super::derivatives::items(d, model, &mut f));
+    more.extend(energies_to_forward);
+    more.extend(super::derivatives::items(d, model, &mut functions));
     Functions {
         dynamics,
         more,
-        dispatched: with_copy,
+        dispatched: functions.dispatched(),
     }
 }
 
