@@ -16,24 +16,70 @@ pub(super) fn items(
     formulas: &Formulas,
     dispatched: &[String],
 ) -> TokenStream {
+    let mut out = sizes_and_coefficients(d, coefficients);
+    out.extend(latex(d, coefficients, formulas));
+    out.extend(operation_tables(d, dispatched));
+    out.extend(formula_text(d, formulas));
+    let np = d.params.len();
+    let param_names: Vec<&String> = d.params.iter().collect();
+    out.extend(quote! {
+        /// The parameter names, in the order of the fields of the parameter struct.
+        pub const PARAMETER_NAMES: [&'static str; #np] = [#(#param_names),*];
+    });
+    out
+}
+
+/// N, K, K_DYNAMICS and the coefficients' names and definitions (text and exact terms).
+fn sizes_and_coefficients(d: &Derivation, coefficients: &Coefficients) -> TokenStream {
     let (n, k, k_dyn) = (d.n(), d.k(), d.k_dynamics);
-    let nn = n * n;
     let Coefficients {
-        names: coeff_names,
-        text: coeff_text,
-        terms: coeff_terms,
-        latex: coeff_latex,
+        names, text, terms, ..
     } = coefficients;
+    quote! {
+        /// Number of joints N.
+        pub const N: usize = #n;
+        /// Number of dynamic coefficients K.
+        pub const K: usize = #k;
+        /// How many of the K coefficients enter τ (a_1 … a_K_DYNAMICS); any further
+        /// ones enter only the potential energy.
+        pub const K_DYNAMICS: usize = #k_dyn;
+        /// The coefficient names a1 … aK.
+        pub const COEFFICIENT_NAMES: [&'static str; #k] = [#(#names),*];
+        /// Each coefficient's defining expression in the physical parameters.
+        pub const COEFFICIENT_EXPRESSIONS: [&'static str; #k] = [#(#text),*];
+        /// Each coefficient as exact terms `(numerator, denominator, [(name, power)])`.
+        pub const COEFFICIENT_TERMS: [&'static [(i128, i128, &'static [(&'static str, u32)])]; #k] = [#(#terms),*];
+    }
+}
+
+/// The entries of M, c, C and g, and the coefficients' definitions, as LaTeX.
+fn latex(d: &Derivation, coefficients: &Coefficients, formulas: &Formulas) -> TokenStream {
+    let (n, k) = (d.n(), d.k());
+    let nn = n * n;
     let Formulas {
-        m_text,
         m_latex,
-        c_text,
         c_latex,
-        g_text,
         g_latex,
-        cm_text,
         cm_latex,
+        ..
     } = formulas;
+    let coeff_latex = &coefficients.latex;
+    quote! {
+        /// M(q) entries as LaTeX (row-major).
+        pub const MASS_MATRIX_LATEX: [&'static str; #nn] = [#(#m_latex),*];
+        /// c(q, q̇) entries as LaTeX.
+        pub const CORIOLIS_VECTOR_LATEX: [&'static str; #n] = [#(#c_latex),*];
+        /// C(q, q̇) entries (Christoffel form) as LaTeX (row-major).
+        pub const CORIOLIS_MATRIX_LATEX: [&'static str; #nn] = [#(#cm_latex),*];
+        /// g(q) entries as LaTeX.
+        pub const GRAVITY_LATEX: [&'static str; #n] = [#(#g_latex),*];
+        /// The coefficients' definitions as LaTeX.
+        pub const COEFFICIENT_LATEX: [&'static str; #k] = [#(#coeff_latex),*];
+    }
+}
+
+/// OPERATION_COUNTS, OPERATIONS, SIN_COS_CALLS and CPU_DISPATCHED.
+fn operation_tables(d: &Derivation, dispatched: &[String]) -> TokenStream {
     let table = operations::table(d);
     let full_table: Vec<TokenStream> = table
         .iter()
@@ -50,32 +96,7 @@ pub(super) fn items(
         .collect();
     let sincos = operations::sin_cos_calls(d);
     let n_copy = dispatched.len();
-    let np = d.params.len();
-    let param_names: Vec<&String> = d.params.iter().collect();
     quote! {
-        /// Number of joints N.
-        pub const N: usize = #n;
-        /// Number of dynamic coefficients K.
-        pub const K: usize = #k;
-        /// How many of the K coefficients enter τ (a_1 … a_K_DYNAMICS); any further
-        /// ones enter only the potential energy.
-        pub const K_DYNAMICS: usize = #k_dyn;
-        /// The coefficient names a1 … aK.
-        pub const COEFFICIENT_NAMES: [&'static str; #k] = [#(#coeff_names),*];
-        /// Each coefficient's defining expression in the physical parameters.
-        pub const COEFFICIENT_EXPRESSIONS: [&'static str; #k] = [#(#coeff_text),*];
-        /// Each coefficient as exact terms `(numerator, denominator, [(name, power)])`.
-        pub const COEFFICIENT_TERMS: [&'static [(i128, i128, &'static [(&'static str, u32)])]; #k] = [#(#coeff_terms),*];
-        /// M(q) entries as LaTeX (row-major).
-        pub const MASS_MATRIX_LATEX: [&'static str; #nn] = [#(#m_latex),*];
-        /// c(q, q̇) entries as LaTeX.
-        pub const CORIOLIS_VECTOR_LATEX: [&'static str; #n] = [#(#c_latex),*];
-        /// C(q, q̇) entries (Christoffel form) as LaTeX (row-major).
-        pub const CORIOLIS_MATRIX_LATEX: [&'static str; #nn] = [#(#cm_latex),*];
-        /// g(q) entries as LaTeX.
-        pub const GRAVITY_LATEX: [&'static str; #n] = [#(#g_latex),*];
-        /// The coefficients' definitions as LaTeX.
-        pub const COEFFICIENT_LATEX: [&'static str; #k] = [#(#coeff_latex),*];
         /// Operation counts per generated function:
         /// `(name, mul, add)` of the expanded entries evaluated term by term, then
         /// `(mul, add)` of the emitted code; plus one `sin_cos` per revolute joint.
@@ -97,6 +118,21 @@ pub(super) fn items(
         /// (`dyngen::cpu`): those that compute sines and cosines of several joints
         /// or have enough multiply–adds to repay the call.
         pub const CPU_DISPATCHED: [&'static str; #n_copy] = [#(#dispatched),*];
+    }
+}
+
+/// The entries of M, c, C and g as text.
+fn formula_text(d: &Derivation, formulas: &Formulas) -> TokenStream {
+    let n = d.n();
+    let nn = n * n;
+    let Formulas {
+        m_text,
+        c_text,
+        g_text,
+        cm_text,
+        ..
+    } = formulas;
+    quote! {
         /// M(q) entry by entry (row-major), in the a_k and sin/cos of the joint angles
         /// (angle sums folded where that is shorter: `cos(q1+q2)`).
         pub const MASS_MATRIX_FORMULAS: [&'static str; #nn] = [#(#m_text),*];
@@ -107,7 +143,5 @@ pub(super) fn items(
         pub const CORIOLIS_MATRIX_FORMULAS: [&'static str; #nn] = [#(#cm_text),*];
         /// g(q) entry by entry.
         pub const GRAVITY_FORMULAS: [&'static str; #n] = [#(#g_text),*];
-        /// The parameter names, in the order of the fields of the parameter struct.
-        pub const PARAMETER_NAMES: [&'static str; #np] = [#(#param_names),*];
     }
 }
