@@ -369,22 +369,89 @@ impl fmt::Display for UrdfError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use UrdfError as E;
         match self {
-            E::Xml { message, line, column } => {
-                write!(f, "line {line}, column {column}: not well-formed XML: {message}")
+            E::Xml { .. }
+            | E::NotRobot { .. }
+            | E::MissingAttribute { .. }
+            | E::MissingElement { .. }
+            | E::BadNumber { .. } => self.document(f),
+            E::NegativeMass { .. }
+            | E::NegativeInertia { .. }
+            | E::ZeroAxis { .. }
+            | E::BadLimits { .. }
+            | E::NotFinite { .. } => self.values(f),
+            E::DuplicateLink { .. }
+            | E::DuplicateJoint { .. }
+            | E::MissingLink { .. }
+            | E::TwoParents { .. }
+            | E::NoRoot
+            | E::ManyRoots { .. }
+            | E::Loop { .. } => self.tree(f),
+            E::UnknownJoint { .. }
+            | E::LockNotMovable { .. }
+            | E::DuplicateLock { .. }
+            | E::BadLockValue { .. } => self.options(f),
+            E::NoMovingJoint { .. }
+            | E::ManyBranches { .. }
+            | E::UnsupportedJoint { .. }
+            | E::MimicOnChain { .. } => self.chain(f),
+        }
+    }
+}
+
+/// The messages, one function per family of errors ([`fmt::Display`] picks the family).
+impl UrdfError {
+    /// The message of an error in the file's form: its XML, elements, attributes and
+    /// numbers.
+    fn document(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use UrdfError as E;
+        match self {
+            E::Xml {
+                message,
+                line,
+                column,
+            } => {
+                write!(
+                    f,
+                    "line {line}, column {column}: not well-formed XML: {message}"
+                )
             }
             E::NotRobot { found, line } => write!(
                 f,
                 "line {line}: the root element is {}, not <robot>: not a URDF file",
                 Quoted(found)
             ),
-            E::MissingAttribute { item, element, attribute, line } => {
-                write!(f, "line {line}: {item}: <{element}> has no '{attribute}' attribute")
+            E::MissingAttribute {
+                item,
+                element,
+                attribute,
+                line,
+            } => {
+                write!(
+                    f,
+                    "line {line}: {item}: <{element}> has no '{attribute}' attribute"
+                )
             }
-            E::MissingElement { item, element, parent, line } => {
+            E::MissingElement {
+                item,
+                element,
+                parent,
+                line,
+            } => {
                 write!(f, "line {line}: {item}: <{parent}> has no <{element}>")
             }
-            E::BadNumber { item, element, attribute, value, problem, line } => {
-                write!(f, "line {line}: {item}: <{element} {attribute}={}>: ", Quoted(value))?;
+            E::BadNumber {
+                item,
+                element,
+                attribute,
+                value,
+                problem,
+                line,
+            } => {
+                write!(
+                    f,
+                    "line {line}: {item}: <{element} {attribute}={}>: ",
+                    Quoted(value)
+                )?;
                 match problem {
                     NumberProblem::NotANumber => f.write_str("not a number"),
                     NumberProblem::NotFinite => f.write_str("not a finite number"),
@@ -393,6 +460,16 @@ impl fmt::Display for UrdfError {
                     }
                 }
             }
+            // `fmt` sends only this family here.
+            other => write!(f, "{other:?}"),
+        }
+    }
+
+    /// The message of a value that is not physical: a mass, an inertia, an axis, limits,
+    /// a merged body.
+    fn values(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use UrdfError as E;
+        match self {
             E::NegativeMass { link, mass, line, merged_into } => {
                 write!(f, "line {line}: link {}: negative mass {mass}", Quoted(link))?;
                 off_chain(f, merged_into)
@@ -418,23 +495,55 @@ impl fmt::Display for UrdfError {
                 };
                 write!(f, "line {line}: joint {}: <limit>: {what}", Quoted(joint))
             }
-            E::DuplicateLink { name, first_line, line } => write!(
+            E::NotFinite { link } => write!(
+                f,
+                "link {}: its merged mass, centre of mass or inertia is not finite (numbers too large)",
+                Quoted(link)
+            ),
+            // `fmt` sends only this family here.
+            other => write!(f, "{other:?}"),
+        }
+    }
+
+    /// The message of links and joints that do not form one tree.
+    fn tree(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use UrdfError as E;
+        match self {
+            E::DuplicateLink {
+                name,
+                first_line,
+                line,
+            } => write!(
                 f,
                 "line {line}: a second link named {} (the first is on line {first_line})",
                 Quoted(name)
             ),
-            E::DuplicateJoint { name, first_line, line } => write!(
+            E::DuplicateJoint {
+                name,
+                first_line,
+                line,
+            } => write!(
                 f,
                 "line {line}: a second joint named {} (the first is on line {first_line})",
                 Quoted(name)
             ),
-            E::MissingLink { joint, link, role, line } => write!(
+            E::MissingLink {
+                joint,
+                link,
+                role,
+                line,
+            } => write!(
                 f,
                 "line {line}: joint {}: its {role} link {} is not in the file",
                 Quoted(joint),
                 Quoted(link)
             ),
-            E::TwoParents { link, first, second, line } => write!(
+            E::TwoParents {
+                link,
+                first,
+                second,
+                line,
+            } => write!(
                 f,
                 "line {line}: link {} is the child of two joints, {} and {}; a URDF is a tree",
                 Quoted(link),
@@ -453,6 +562,16 @@ impl fmt::Display for UrdfError {
                 "the joints {} form a loop; a URDF is a tree",
                 List(joints)
             ),
+            // `fmt` sends only this family here.
+            other => write!(f, "{other:?}"),
+        }
+    }
+
+    /// The message of a wrong joint name or lock value in the options: no such joint,
+    /// one that cannot be held or is held twice, a value that is not finite.
+    fn options(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use UrdfError as E;
+        match self {
             E::UnknownJoint { name, source, suggestions } => {
                 write!(f, "{source} {}: the file has no joint of that name", Quoted(name))?;
                 if !suggestions.is_empty() {
@@ -474,6 +593,16 @@ impl fmt::Display for UrdfError {
                 "locked joint {}: the value {value} is not a finite number",
                 Quoted(name)
             ),
+            // `fmt` sends only this family here.
+            other => write!(f, "{other:?}"),
+        }
+    }
+
+    /// The message of a chain that cannot be derived: no moving joint, several
+    /// branches, a joint on it that the reader does not support or that mimics another.
+    fn chain(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use UrdfError as E;
+        match self {
             E::NoMovingJoint { last_joint: Some(n) } => write!(
                 f,
                 "no moving joint up to last joint {}: every joint from the root to it is fixed or held",
@@ -504,11 +633,8 @@ impl fmt::Display for UrdfError {
                 "line {line}: joint {} on the chain is a <mimic> joint; lock it or end the chain before it",
                 Quoted(joint)
             ),
-            E::NotFinite { link } => write!(
-                f,
-                "link {}: its merged mass, centre of mass or inertia is not finite (numbers too large)",
-                Quoted(link)
-            ),
+            // `fmt` sends only this family here.
+            other => write!(f, "{other:?}"),
         }
     }
 }

@@ -30,104 +30,14 @@ pub(super) struct Tree<'r> {
 impl<'r> Tree<'r> {
     /// Checks that `robot` is a tree and indexes it.
     pub fn build(robot: &'r Robot) -> Result<Tree<'r>, UrdfError> {
-        let mut links: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
-        for (i, l) in robot.links.iter().enumerate() {
-            if let Some(&first) = links.get(l.name.as_str()) {
-                return Err(UrdfError::DuplicateLink {
-                    name: l.name.clone(),
-                    first_line: robot.links.get(first).map_or(0, |f| f.line),
-                    line: l.line,
-                });
-            }
-            links.insert(l.name.as_str(), i);
-        }
-        let mut joints: HashMap<&str, usize> = HashMap::with_capacity(robot.joints.len());
-        let mut parent: Vec<Option<usize>> = vec![None; robot.links.len()];
-        let mut ends = Vec::with_capacity(robot.joints.len());
-        for (i, j) in robot.joints.iter().enumerate() {
-            if let Some(&first) = joints.get(j.name.as_str()) {
-                return Err(UrdfError::DuplicateJoint {
-                    name: j.name.clone(),
-                    first_line: robot.joints.get(first).map_or(0, |f| f.line),
-                    line: j.line,
-                });
-            }
-            joints.insert(j.name.as_str(), i);
-            let find = |name: &str, role| {
-                links
-                    .get(name)
-                    .copied()
-                    .ok_or_else(|| UrdfError::MissingLink {
-                        joint: j.name.clone(),
-                        link: name.to_string(),
-                        role,
-                        line: j.line,
-                    })
-            };
-            let p = find(&j.parent, "parent")?;
-            let c = find(&j.child, "child")?;
-            match parent.get_mut(c) {
-                Some(Some(first)) => {
-                    return Err(UrdfError::TwoParents {
-                        link: j.child.clone(),
-                        first: robot
-                            .joints
-                            .get(*first)
-                            .map_or_else(String::new, |f| f.name.clone()),
-                        second: j.name.clone(),
-                        line: j.line,
-                    })
-                }
-                Some(slot) => *slot = Some(i),
-                None => {}
-            }
-            ends.push((p, c));
-        }
-        let roots: Vec<usize> = (0..robot.links.len())
-            .filter(|&l| parent.get(l) == Some(&None))
-            .collect();
-        let root = match roots.as_slice() {
-            [] if robot.links.is_empty() => return Err(UrdfError::NoRoot),
-            // Links but no root: every link has a parent, so there is a loop.
-            [] => return Err(loop_from(robot, &parent, &ends, 0)),
-            [r] => *r,
-            _ => {
-                return Err(UrdfError::ManyRoots {
-                    links: roots
-                        .iter()
-                        .filter_map(|&l| robot.links.get(l).map(|l| l.name.clone()))
-                        .collect(),
-                })
-            }
-        };
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
-        for (j, &(p, _)) in ends.iter().enumerate() {
-            if let Some(c) = children.get_mut(p) {
-                c.push(j);
-            }
-        }
-        let mut order = Vec::with_capacity(robot.links.len());
-        let mut seen = vec![false; robot.links.len()];
-        order.push(root);
-        if let Some(s) = seen.get_mut(root) {
-            *s = true;
-        }
-        let mut next = 0;
-        while let Some(&l) = order.get(next) {
-            next += 1;
-            for &j in children.get(l).map_or(&[][..], Vec::as_slice) {
-                if let Some(&(_, c)) = ends.get(j) {
-                    if let Some(s) = seen.get_mut(c).filter(|s| !**s) {
-                        *s = true;
-                        order.push(c);
-                    }
-                }
-            }
-        }
-        if let Some(unreached) = seen.iter().position(|s| !s) {
-            // One root, yet links it does not reach: they hang from a loop.
-            return Err(loop_from(robot, &parent, &ends, unreached));
-        }
+        let links = index_links(robot)?;
+        let Joints {
+            names: joints,
+            parent,
+            ends,
+        } = index_joints(robot, &links)?;
+        let root = only_root(robot, &parent, &ends)?;
+        let order = breadth_first(robot, root, &parent, &ends)?;
         Ok(Tree {
             robot,
             root,
@@ -156,6 +66,149 @@ impl<'r> Tree<'r> {
         path.reverse();
         path
     }
+}
+
+/// Link names to indices, each name once.
+fn index_links(robot: &Robot) -> Result<HashMap<&str, usize>, UrdfError> {
+    let mut links: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
+    for (i, l) in robot.links.iter().enumerate() {
+        if let Some(&first) = links.get(l.name.as_str()) {
+            return Err(UrdfError::DuplicateLink {
+                name: l.name.clone(),
+                first_line: robot.links.get(first).map_or(0, |f| f.line),
+                line: l.line,
+            });
+        }
+        links.insert(l.name.as_str(), i);
+    }
+    Ok(links)
+}
+
+/// The joints of a [`Robot`], indexed.
+struct Joints<'r> {
+    /// Joint names to indices.
+    names: HashMap<&'r str, usize>,
+    /// Each link's parent joint (`None` for a link that is no joint's child).
+    parent: Vec<Option<usize>>,
+    /// Each joint's (parent link, child link).
+    ends: Vec<(usize, usize)>,
+}
+
+/// The joints indexed, checked: each name once, both links of each joint in the file,
+/// each link the child of one joint at most.
+fn index_joints<'r>(
+    robot: &'r Robot,
+    links: &HashMap<&str, usize>,
+) -> Result<Joints<'r>, UrdfError> {
+    let mut joints: HashMap<&str, usize> = HashMap::with_capacity(robot.joints.len());
+    let mut parent: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut ends = Vec::with_capacity(robot.joints.len());
+    for (i, j) in robot.joints.iter().enumerate() {
+        if let Some(&first) = joints.get(j.name.as_str()) {
+            return Err(UrdfError::DuplicateJoint {
+                name: j.name.clone(),
+                first_line: robot.joints.get(first).map_or(0, |f| f.line),
+                line: j.line,
+            });
+        }
+        joints.insert(j.name.as_str(), i);
+        let find = |name: &str, role| {
+            links
+                .get(name)
+                .copied()
+                .ok_or_else(|| UrdfError::MissingLink {
+                    joint: j.name.clone(),
+                    link: name.to_string(),
+                    role,
+                    line: j.line,
+                })
+        };
+        let p = find(&j.parent, "parent")?;
+        let c = find(&j.child, "child")?;
+        match parent.get_mut(c) {
+            Some(Some(first)) => {
+                return Err(UrdfError::TwoParents {
+                    link: j.child.clone(),
+                    first: robot
+                        .joints
+                        .get(*first)
+                        .map_or_else(String::new, |f| f.name.clone()),
+                    second: j.name.clone(),
+                    line: j.line,
+                })
+            }
+            Some(slot) => *slot = Some(i),
+            None => {}
+        }
+        ends.push((p, c));
+    }
+    Ok(Joints {
+        names: joints,
+        parent,
+        ends,
+    })
+}
+
+/// The one link that is no joint's child.
+fn only_root(
+    robot: &Robot,
+    parent: &[Option<usize>],
+    ends: &[(usize, usize)],
+) -> Result<usize, UrdfError> {
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&l| parent.get(l) == Some(&None))
+        .collect();
+    match roots.as_slice() {
+        [] if robot.links.is_empty() => Err(UrdfError::NoRoot),
+        // Links but no root: every link has a parent, so there is a loop.
+        [] => Err(loop_from(robot, parent, ends, 0)),
+        [r] => Ok(*r),
+        _ => Err(UrdfError::ManyRoots {
+            links: roots
+                .iter()
+                .filter_map(|&l| robot.links.get(l).map(|l| l.name.clone()))
+                .collect(),
+        }),
+    }
+}
+
+/// Every link, each after its parent, breadth first from `root`; a loop where the root
+/// does not reach every link.
+fn breadth_first(
+    robot: &Robot,
+    root: usize,
+    parent: &[Option<usize>],
+    ends: &[(usize, usize)],
+) -> Result<Vec<usize>, UrdfError> {
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (j, &(p, _)) in ends.iter().enumerate() {
+        if let Some(c) = children.get_mut(p) {
+            c.push(j);
+        }
+    }
+    let mut order = Vec::with_capacity(robot.links.len());
+    let mut seen = vec![false; robot.links.len()];
+    order.push(root);
+    if let Some(s) = seen.get_mut(root) {
+        *s = true;
+    }
+    let mut next = 0;
+    while let Some(&l) = order.get(next) {
+        next += 1;
+        for &j in children.get(l).map_or(&[][..], Vec::as_slice) {
+            if let Some(&(_, c)) = ends.get(j) {
+                if let Some(s) = seen.get_mut(c).filter(|s| !**s) {
+                    *s = true;
+                    order.push(c);
+                }
+            }
+        }
+    }
+    if let Some(unreached) = seen.iter().position(|s| !s) {
+        // One root, yet links it does not reach: they hang from a loop.
+        return Err(loop_from(robot, parent, ends, unreached));
+    }
+    Ok(order)
 }
 
 /// The loop above `start`, a link with no way up to a root: follow parents until a link
