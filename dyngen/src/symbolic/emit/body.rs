@@ -75,8 +75,8 @@ impl<'a> Body<'a> {
         }
     }
 
-    /// A new intermediate. Intermediates live in one array `w` rather than in `let`
-    /// bindings: thousands of nested `let` scopes overflow LLVM's debug-info pass.
+    /// A new intermediate `w0`, `w1`, …, a scalar local that [`declare_temps`] declares
+    /// (with the others, not in a `let` of its own: see there).
     fn fresh(&mut self) -> TokenStream {
         let id = format_ident!("w{}", self.next);
         self.next += 1;

@@ -1,6 +1,7 @@
 //! Lowering an optimised [`Program`] (Symbolica's evaluator or the Newton–Euler form)
-//! to statements: intermediates in `w`, outputs in `o`, and products fused into the
-//! sum that reads them as multiply–adds (`cpu.mul_add`, [`crate::fma`]).
+//! to statements: intermediates in the scalars `w0`, `w1`, …, outputs in the array `o`,
+//! and products fused into the sum that reads them as multiply–adds (`cpu.mul_add`,
+//! [`crate::fma`]).
 
 use super::super::optimize::{reads, Chains, Op, Program, Slot};
 use super::super::Derivation;
@@ -9,8 +10,8 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
 
-/// A body from an optimised program: intermediates in `w`, outputs in `o`, then
-/// `shape` builds the result from `o`.
+/// A body from an optimised program: intermediates in `w0`, `w1`, …, outputs in `o`,
+/// then `shape` builds the result from `o`'s entries.
 pub(super) fn program_body(
     d: &Derivation,
     prog: &Program,
