@@ -28,6 +28,11 @@ pub mod program;
 pub mod solve;
 pub mod trait_impl;
 
+#[cfg(test)]
+mod test_eval;
+#[cfg(test)]
+mod tests;
+
 use super::Derivation;
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
