@@ -1,17 +1,34 @@
 //! `dynamics!`: closed-form rigid-body dynamics of a serial arm, derived at compile
-//! time from its Denavit–Hartenberg table.
+//! time from its description: a Denavit–Hartenberg table (standard or modified,
+//! Craig's, convention) with its links' inertial data, or a URDF file
+//! (`urdf: "arm.urdf"`, relative to the crate's root).
 //!
-//! Parse and validate with `dyngen::syntax` (the same code a command-line tool uses on
-//! text) → expand (`expand`, which derives with `dyngen::symbolic`). See the README for
-//! the input language.
+//! Parse and validate with `dyngen::syntax` (the same code the command-line tool runs
+//! on a description file) → expand (`expand`: derive with `dyngen::symbolic` or read
+//! the derivation cache, then emit). The input language is described in
+//! `docs/input-language.md`, the generated items in `docs/generated-code.md`.
 
 mod expand;
 
 use proc_macro::TokenStream;
 
-/// Generates a model type with `coefficients`, `mass_matrix`, `coriolis_matrix`,
-/// `coriolis_vector`, `gravity`, `inverse_dynamics` and `model`, plus a parameter
-/// struct `<Name>Params`.
+/// Generates, for `robot Name`, a parameter struct `NameParams` (one `f64` per
+/// symbolic value; for a URDF robot its `Default` holds the file's values) and a unit
+/// struct `Name` with
+///
+/// - `coefficients(&params)`: the dynamic coefficients a, once per parameter set;
+/// - generic over the scalar: `mass_matrix`, `coriolis_matrix`, `coriolis_vector`,
+///   `gravity`, `nonlinear_effects`, `inverse_dynamics`, `friction`, `kinetic_energy`,
+///   `potential_energy`, `regressor` (τ = Y a) and `forward_dynamics`;
+/// - `model(&params)`: the same arm as a `dyngen::Model`, for `dyngen::numeric`;
+/// - constants: `N`, `K`, the coefficients' names and definitions, the parameters'
+///   names, every entry of M, C, c and g as text and LaTeX, operation counts and
+///   `CPU_DISPATCHED`;
+/// - `impl dyngen::Dynamics<N, K>`;
+/// - with `derivatives: true`, `inverse_dynamics_derivatives`,
+///   `inverse_dynamics_with_derivatives`, `gravity_derivative`,
+///   `forward_dynamics_factored`, `forward_dynamics_derivatives` and
+///   `impl dyngen::Derivatives<N, K>`.
 ///
 /// ```ignore
 /// dyngen_macros::dynamics! {
@@ -27,6 +44,10 @@ use proc_macro::TokenStream;
 ///             { mass: m2, com: [d2 - l2, 0, 0], inertia: diag(Ixx2, Iyy2, Izz2) },
 ///         ],
 ///     }
+/// }
+/// dyngen_macros::dynamics! {
+///     /// The Franka Panda from its URDF file.
+///     pub robot Panda { urdf: "urdf/panda.urdf", last_joint: panda_joint7 }
 /// }
 /// ```
 #[proc_macro]
