@@ -368,7 +368,7 @@ fn regressor_with_friction(
 }
 
 /// The regressor from the expanded τ: Y_ik = ∂τ_i/∂a_k. Built only where it is
-/// emitted: for the Panda it took 5 of the macro's 12 s, for an unused body.
+/// emitted: differentiating a large expanded τ costs seconds.
 fn expanded_regressor(d: &Derivation) -> TokenStream {
     let (n, k, a_start) = (d.n(), d.k(), d.a_start());
     let vi = var_ident(d);
