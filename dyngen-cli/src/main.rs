@@ -177,8 +177,8 @@ fn run(args: &Args) -> Result<(), String> {
         std::fs::write(out, file).map_err(|e| format!("error: cannot write `{out}`: {e}"))?;
         eprintln!(
             "dyngen: wrote {out} ({} joints, {} coefficients)",
-            d.n(),
-            d.k()
+            d.joint_count(),
+            d.coefficient_count()
         );
     }
     let report = render::Report {

@@ -110,7 +110,7 @@ impl Report<'_> {
     }
 
     fn index(&self, i: usize, j: Option<usize>) -> String {
-        let sep = if self.d.n() >= 10 { "," } else { "" };
+        let sep = if self.d.joint_count() >= 10 { "," } else { "" };
         match j {
             Some(j) => format!("{}{sep}{}", i + 1, j + 1),
             None => format!("{}", i + 1),
@@ -127,9 +127,9 @@ impl Report<'_> {
 
     /// (label, formula) rows of a section.
     fn rows(&self, s: Section) -> Vec<(String, String)> {
-        let (d, n) = (self.d, self.d.n());
+        let (d, n) = (self.d, self.d.joint_count());
         match s {
-            Section::Coefficients => (0..d.k())
+            Section::Coefficients => (0..d.coefficient_count())
                 .map(|k| (self.label("a", &(k + 1).to_string()), self.coefficient(k)))
                 .collect(),
             Section::Mass => (0..n)
@@ -201,8 +201,8 @@ impl Report<'_> {
         let line = format!(
             "{}: N = {} joints ({kinds}), K = {} dynamic coefficients ({} enter τ)",
             d.spec.name,
-            d.n(),
-            d.k(),
+            d.joint_count(),
+            d.coefficient_count(),
             d.k_dynamics
         );
         match self.format {
@@ -297,7 +297,7 @@ impl Report<'_> {
 
     /// One entry by name (`a5`, `M11`, `C12`, `c1`, `g2`; `M1,10` with a comma).
     pub fn entry(&self, name: &str) -> Result<String, String> {
-        let (d, n) = (self.d, self.d.n());
+        let (d, n) = (self.d, self.d.joint_count());
         let bad = |why: String| format!("error: `--entry {name}`: {why}");
         let stem = name.chars().next().ok_or_else(|| bad("empty".into()))?;
         let rest = &name[stem.len_utf8()..];
@@ -330,7 +330,7 @@ impl Report<'_> {
             match stem {
                 'a' => {
                     let k = parse(rest)?;
-                    check(k, d.k())?;
+                    check(k, d.coefficient_count())?;
                     (self.label("a", &(k + 1).to_string()), self.coefficient(k))
                 }
                 'M' | 'C' => {

@@ -74,8 +74,8 @@ pub fn expand(robot: &Robot, v: &Validated) -> syn::Result<TokenStream> {
             "dyngen: derived {} ({} joints, {} coefficients) in {:.3} s; parsed, derived and \
              emitted in {:.3} s (with waiting for the lock){memory}",
             spec.name,
-            d.n(),
-            d.k(),
+            d.joint_count(),
+            d.coefficient_count(),
             d.seconds,
             start.elapsed().as_secs_f64()
         );

@@ -79,8 +79,11 @@ fn threads_derive_at_once() {
     assert_eq!(planar.len(), 4);
     assert_eq!(pendulum.len(), 2);
     // The seed's 2R arm has exactly the five textbook groups (docs/derivation.md).
-    assert_eq!((planar[0].n(), planar[0].k()), (2, 5));
-    assert_eq!(pendulum[0].n(), 1);
+    assert_eq!(
+        (planar[0].joint_count(), planar[0].coefficient_count()),
+        (2, 5)
+    );
+    assert_eq!(pendulum[0].joint_count(), 1);
     assert!(
         planar.iter().all(|d| same(d, &planar[0])),
         "2R results differ"
@@ -164,5 +167,5 @@ fn the_watchdog_gives_up_and_keeps_the_lock_until_the_worker_ends() {
     );
     // And a real derivation works afterwards.
     let d = derive(PENDULUM).unwrap_or_else(|e| panic!("derivation after the watchdog: {e}"));
-    assert_eq!(d.n(), 1);
+    assert_eq!(d.joint_count(), 1);
 }

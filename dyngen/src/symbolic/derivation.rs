@@ -147,16 +147,16 @@ pub struct DerivativePrograms {
 
 impl Derivation {
     /// Number of joints.
-    pub fn n(&self) -> usize {
+    pub fn joint_count(&self) -> usize {
         self.kinds.len()
     }
     /// Number of dynamic coefficients.
-    pub fn k(&self) -> usize {
+    pub fn coefficient_count(&self) -> usize {
         self.coefficients.len()
     }
     /// Index of a₁ among the stage-2 variables.
     pub fn a_start(&self) -> usize {
-        ring::GROUPS.len() * self.n()
+        ring::GROUPS.len() * self.joint_count()
     }
     /// Joint `j`'s offset absorbed into its angle (radians): its s_j, c_j are sin and
     /// cos of q_j + offset ([`setup::absorbed_offset`]); `None` for the other joints.
@@ -165,7 +165,7 @@ impl Derivation {
     }
     /// Name of a stage-2 variable: s1…, c1…, q1…, qd1…, qdd1…, sg1… (sign of q̇), a1….
     pub fn var_name(&self, v: usize) -> String {
-        let n = self.n();
+        let n = self.joint_count();
         if v >= self.a_start() {
             return format!("a{}", v - self.a_start() + 1);
         }

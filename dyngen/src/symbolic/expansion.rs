@@ -62,10 +62,10 @@ fn friction(l: &Layout, joints: &[JointPolys]) -> Vec<Poly> {
         .map(|(i, j)| {
             let mut f = l.zero();
             if let Some(fv) = &j.viscous {
-                f = &f + &(fv * &l.var(l.qd(i)));
+                f = &f + &(fv * &l.var(l.velocity_index(i)));
             }
             if let Some(fc) = &j.coulomb {
-                f = &f + &(fc * &l.var(l.sg(i)));
+                f = &f + &(fc * &l.var(l.velocity_sign_index(i)));
             }
             f
         })
@@ -205,7 +205,7 @@ fn coriolis_vector(
     for k in 0..n {
         let mut e = l2.zero();
         for j in 0..n {
-            e = &e + &(&coriolis[k * n + j] * &l2.var(l2.qd(j)));
+            e = &e + &(&coriolis[k * n + j] * &l2.var(l2.velocity_index(j)));
         }
         check(&format!("c_{}", k + 1), &e, budget)?;
         cvec.push(e);
@@ -227,8 +227,10 @@ fn tau_and_kinetic(
     for i in 0..n {
         let mut e = &(&cvec[i] + &entries.gravity[i]) + &entries.friction[i];
         for j in 0..n {
-            e = &e + &(&mass[i * n + j] * &l2.var(l2.qdd(j)));
-            kinetic = &kinetic + &(&(&mass[i * n + j] * &l2.var(l2.qd(i))) * &l2.var(l2.qd(j)));
+            e = &e + &(&mass[i * n + j] * &l2.var(l2.acceleration_index(j)));
+            kinetic = &kinetic
+                + &(&(&mass[i * n + j] * &l2.var(l2.velocity_index(i)))
+                    * &l2.var(l2.velocity_index(j)));
         }
         check(&format!("tau_{}", i + 1), &e, budget)?;
         tau.push(e);
@@ -265,7 +267,7 @@ impl Expanded {
             .map(|i| {
                 let mut e = &self.coriolis_vector[i] + &self.gravity[i];
                 for j in 0..n {
-                    e = &e + &(&self.mass[i * n + j] * &l2.var(l2.qdd(j)));
+                    e = &e + &(&self.mass[i * n + j] * &l2.var(l2.acceleration_index(j)));
                 }
                 e
             })
@@ -275,7 +277,7 @@ impl Expanded {
             outs.extend((0..n).map(|j| l2.d_dq(t, j)));
         }
         for t in &tau {
-            outs.extend((0..n).map(|j| t.derivative(l2.qd(j))));
+            outs.extend((0..n).map(|j| t.derivative(l2.velocity_index(j))));
         }
         outs.extend(tau);
         outs

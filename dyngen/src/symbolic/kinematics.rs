@@ -126,7 +126,7 @@ fn moving_frames_modified(l: &Layout, joints: &[JointPolys]) -> Vec<LinkMotion> 
     let mut out = Vec::new();
     for (i, j) in joints.iter().enumerate() {
         let (r, offset) = transform_modified(j, l);
-        let qd = l.var(l.qd(i));
+        let qd = l.var(l.velocity_index(i));
         let v_in = add(&v, &cross(&omega, &offset));
         let mut w_new = mul_t(&r, &omega, l);
         let mut v_new = mul_t(&r, &v_in, l);
@@ -163,7 +163,7 @@ fn moving_frames_standard(layout: &Layout, joints: &[JointPolys]) -> Vec<LinkMot
     let mut out = Vec::new();
     for (i, j) in joints.iter().enumerate() {
         let r = rotation(j, l);
-        let qd = l.var(l.qd(i));
+        let qd = l.var(l.velocity_index(i));
         let mut w_in = omega.clone();
         let mut v_in = v.clone();
         match j.kind {

@@ -65,11 +65,11 @@ pub fn potential_energy(
 /// M_jk = ∂²T/∂q̇_j∂q̇_k, row-major N×N.
 pub fn mass_matrix(l: &Layout, t: &Poly) -> Vec<Poly> {
     let n = l.n;
-    let first: Vec<Poly> = (0..n).map(|j| t.derivative(l.qd(j))).collect();
+    let first: Vec<Poly> = (0..n).map(|j| t.derivative(l.velocity_index(j))).collect();
     let mut m = vec![l.zero(); n * n];
     for j in 0..n {
         for k in j..n {
-            let e = first[j].derivative(l.qd(k));
+            let e = first[j].derivative(l.velocity_index(k));
             m[j * n + k] = e.clone();
             m[k * n + j] = e;
         }
@@ -107,7 +107,7 @@ pub fn christoffel_coriolis(l: &Layout, m: &[Poly]) -> Vec<Poly> {
             for i in 0..n {
                 let gamma = &(&dm[i][k * n + j] + &dm[j][k * n + i]) - &dm[k][i * n + j];
                 if !gamma.is_zero() {
-                    e = &e + &(&gamma * &l.var(l.qd(i)));
+                    e = &e + &(&gamma * &l.var(l.velocity_index(i)));
                 }
             }
             c[k * n + j] = &e * &half;

@@ -278,7 +278,7 @@ mod tests {
             let l = layout();
             let (x, y) = (l.var(l.tail), l.var(l.tail + 1));
             // x + 2y and, on c1, 3x + 6y and y: a1 = x + 2y, a2 = y.
-            let c1 = l.var(l.c(0));
+            let c1 = l.var(l.cos_index(0));
             let two = l.rational(2, 1);
             let e1 = &x + &(&two * &y);
             let e2 = &(&(&e1 * &l.rational(3, 1)) * &c1) + &y;
@@ -287,7 +287,7 @@ mod tests {
             // e2's c1 group is 3 a1 (its constant group, y, is a2).
             let on_c1: Vec<&Sparse> = rg.entries[1]
                 .iter()
-                .filter(|(c, _)| c[l.c(0)] == 1)
+                .filter(|(c, _)| c[l.cos_index(0)] == 1)
                 .map(|(_, lam)| lam)
                 .collect();
             assert_eq!(on_c1, vec![&BTreeMap::from([(0, Rational::from(3))])]);
@@ -303,7 +303,7 @@ mod tests {
             // x + εy (ε = 10⁻⁶), then x alone (on c1): x = ε (a1 − a2) with a2 = y, not a2 = x
             // (which would need y = a1 − 10⁶ a2, a difference of nearly equal values).
             let e1 = &x + &(&eps * &y);
-            let e2 = &x * &l.var(l.c(0));
+            let e2 = &x * &l.var(l.cos_index(0));
             let rg = regroup(&l, &[e1.clone(), e2], 10).unwrap();
             // a1 in coprime integers: 10⁶ x + y.
             let a1 = &e1 * &l.rational(1_000_000, 1);

@@ -88,7 +88,7 @@ impl Layout {
         let mut rel = Vec::new();
         for (i, kind) in kinds.iter().enumerate() {
             if *kind == JointKind::Revolute {
-                rel.push(layout.pythagoras(layout.s(i), layout.c(i)));
+                rel.push(layout.pythagoras(layout.sin_index(i), layout.cos_index(i)));
             }
         }
         for &(s, c) in &layout.trig_pairs.clone() {
@@ -112,28 +112,28 @@ impl Layout {
         self.names.len()
     }
     /// Index of s_i (0-based joint).
-    pub fn s(&self, i: usize) -> usize {
+    pub fn sin_index(&self, i: usize) -> usize {
         i
     }
     /// Index of c_i.
-    pub fn c(&self, i: usize) -> usize {
+    pub fn cos_index(&self, i: usize) -> usize {
         self.n + i
     }
     /// Index of q_i.
-    pub fn q(&self, i: usize) -> usize {
+    pub fn position_index(&self, i: usize) -> usize {
         2 * self.n + i
     }
     /// Index of q̇_i.
-    pub fn qd(&self, i: usize) -> usize {
+    pub fn velocity_index(&self, i: usize) -> usize {
         3 * self.n + i
     }
     /// Index of q̈_i.
-    pub fn qdd(&self, i: usize) -> usize {
+    pub fn acceleration_index(&self, i: usize) -> usize {
         4 * self.n + i
     }
 
     /// Index of sign(q̇_i).
-    pub fn sg(&self, i: usize) -> usize {
+    pub fn velocity_sign_index(&self, i: usize) -> usize {
         5 * self.n + i
     }
 
@@ -204,11 +204,14 @@ impl Layout {
     pub fn d_dq(&self, p: &Poly, i: usize) -> Poly {
         match self.kinds[i] {
             JointKind::Revolute => {
-                let ds = p.derivative(self.s(i));
-                let dc = p.derivative(self.c(i));
-                self.reduce(&(&(&self.var(self.c(i)) * &ds) - &(&self.var(self.s(i)) * &dc)))
+                let ds = p.derivative(self.sin_index(i));
+                let dc = p.derivative(self.cos_index(i));
+                self.reduce(
+                    &(&(&self.var(self.cos_index(i)) * &ds)
+                        - &(&self.var(self.sin_index(i)) * &dc)),
+                )
             }
-            JointKind::Prismatic => p.derivative(self.q(i)),
+            JointKind::Prismatic => p.derivative(self.position_index(i)),
         }
     }
 }

@@ -338,14 +338,17 @@ fn lower_joint(
     let trig = |e: &Expr| trig_of(layout, tail, e);
     let (cos_theta, sin_theta, d) = match j.kind {
         JointKind::Revolute if absorbed => (
-            layout.var(layout.c(i)),
-            layout.var(layout.s(i)),
+            layout.var(layout.cos_index(i)),
+            layout.var(layout.sin_index(i)),
             lower(&j.d)?,
         ),
         JointKind::Revolute => {
             // θ = q + offset: cos θ = c·cos o − s·sin o, sin θ = s·cos o + c·sin o.
             let (co, so) = trig(&j.theta);
-            let (c, s) = (layout.var(layout.c(i)), layout.var(layout.s(i)));
+            let (c, s) = (
+                layout.var(layout.cos_index(i)),
+                layout.var(layout.sin_index(i)),
+            );
             (
                 &(&c * &co) - &(&s * &so),
                 &(&s * &co) + &(&c * &so),
@@ -354,7 +357,7 @@ fn lower_joint(
         }
         JointKind::Prismatic => {
             let (c, s) = trig(&j.theta);
-            (c, s, &layout.var(layout.q(i)) + &lower(&j.d)?)
+            (c, s, &layout.var(layout.position_index(i)) + &lower(&j.d)?)
         }
     };
     let (cos_alpha, sin_alpha) = trig(&j.alpha);

@@ -97,7 +97,7 @@ impl State {
     /// State `k`: revolute angles spread over (−π, π), prismatic positions over
     /// (−0.5, 0.5) m, rates and accelerations over (−1, 1).
     fn new(d: &Derivation, k: usize) -> State {
-        let n = d.n();
+        let n = d.joint_count();
         let spread = |j: usize| 2.0 * kronecker(j, k) - 1.0;
         let q = (0..n)
             .map(|i| match d.kinds[i] {
@@ -115,7 +115,7 @@ impl State {
     /// The stage-2 variables as the generated code sets them: s_i, c_i of q_i (plus an
     /// absorbed offset), q_i, q̇_i, q̈_i, sign q̇_i, then a.
     fn variables(&self, d: &Derivation, a: &[f64]) -> Vec<f64> {
-        let n = d.n();
+        let n = d.joint_count();
         let mut v = vec![0.0; d.a_start() + a.len()];
         for i in 0..n {
             let angle = self.q[i] + d.absorbed_offset(i).unwrap_or(0.0);
@@ -254,7 +254,7 @@ impl Check<'_> {
                 .iter()
                 .map(|x| largest(x))
                 .fold(0.0, f64::max);
-        let (d, n, v) = (self.d, self.d.n(), &self.vars);
+        let (d, n, v) = (self.d, self.d.joint_count(), &self.vars);
         let p = &d.programs;
         let nle: Vec<f64> = add(&r.coriolis_vector, &r.gravity);
         // The closed forms first: a disagreement there is in the coefficients.
@@ -275,7 +275,11 @@ impl Check<'_> {
         if let Some(y) = &p.regressor {
             let y = y.eval(v);
             let a = &v[d.a_start()..];
-            self.compare("the regressor Y a", &mat_vec(&y, a, d.k()), &r.tau)?;
+            self.compare(
+                "the regressor Y a",
+                &mat_vec(&y, a, d.coefficient_count()),
+                &r.tau,
+            )?;
         }
         if let Some(f) = &p.forward {
             let out = f.eval(v);
@@ -297,8 +301,8 @@ impl Check<'_> {
         let friction = numeric::friction(m, &s.qd).map_err(e)?;
         let tau = numeric::inverse_dynamics(m, &s.q, &s.qd, &s.qdd).map_err(e)?;
         Ok(Reference {
-            mass: (0..self.d.n() * self.d.n())
-                .map(|k| mass[(k / self.d.n(), k % self.d.n())])
+            mass: (0..self.d.joint_count() * self.d.joint_count())
+                .map(|k| mass[(k / self.d.joint_count(), k % self.d.joint_count())])
                 .collect(),
             gravity: numeric::gravity(m, &s.q).map_err(e)?,
             coriolis_vector: numeric::coriolis_vector(m, &s.q, &s.qd).map_err(e)?,
@@ -310,7 +314,7 @@ impl Check<'_> {
     /// τ without friction from the `inverse_dynamics` program: its outputs, or
     /// M q̈ + c + g assembled from M's upper triangle, c and g.
     fn inverse_dynamics(&self) -> Vec<f64> {
-        let n = self.d.n();
+        let n = self.d.joint_count();
         let out = match &self.d.programs.inverse_dynamics {
             InverseDynamics::Direct(p) => return p.eval(&self.vars),
             InverseDynamics::Parts(p) => p.eval(&self.vars),
@@ -386,7 +390,7 @@ impl Check<'_> {
         gravity: &[f64],
         r: &Reference,
     ) -> Result<(), DeriveError> {
-        let (n, m, s) = (self.d.n(), self.model, self.state);
+        let (n, m, s) = (self.d.joint_count(), self.model, self.state);
         let e = |e: numeric::NumericError| DeriveError::Invalid(format!("{e}"));
         let tau = |q: &[f64], qd: &[f64]| -> Result<Vec<f64>, DeriveError> {
             let t = numeric::inverse_dynamics(m, q, qd, &s.qdd).map_err(e)?;
@@ -445,7 +449,7 @@ impl Check<'_> {
         scale: f64,
         tolerance: f64,
     ) -> Result<(), DeriveError> {
-        let n = self.d.n();
+        let n = self.d.joint_count();
         // A quantity that is all but zero here (g of a horizontal arm) is compared on
         // the scale of the state's other quantities.
         let scale = scale.max(self.floor).max(f64::MIN_POSITIVE);

@@ -241,7 +241,7 @@ pub(super) fn var_ident(d: &Derivation) -> impl Fn(usize) -> Ident + '_ {
 /// Computes sin/cos, then destructures the inputs (and signs of q̇), for the
 /// variables the body used.
 pub(super) fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     let mut out = TokenStream::new();
     // q_i itself (a prismatic joint's length); sin/cos read q directly.
     let need_q: Vec<bool> = (0..n).map(|i| used.contains(&(2 * n + i))).collect();
@@ -286,7 +286,7 @@ pub(super) fn prologue(d: &Derivation, used: &BTreeSet<usize>, inputs: &[&str]) 
             "q" => (2 * n, n, format_ident!("q")),
             "qd" => (3 * n, n, format_ident!("qd")),
             "qdd" => (4 * n, n, format_ident!("qdd")),
-            _ => (d.a_start(), d.k(), format_ident!("a")),
+            _ => (d.a_start(), d.coefficient_count(), format_ident!("a")),
         };
         let names: Vec<TokenStream> = (0..count)
             .map(|i| {

@@ -32,7 +32,9 @@ impl Coefficients {
             .iter()
             .map(|c| poly_text(c, &tname))
             .collect();
-        let names = (1..=d.k()).map(|i| format!("a{i}")).collect();
+        let names = (1..=d.coefficient_count())
+            .map(|i| format!("a{i}"))
+            .collect();
         let terms = d
             .coefficients
             .iter()
@@ -69,7 +71,7 @@ impl Coefficients {
     /// `pub fn coefficients(p: &Params) -> SVector<f64, K>`, documented with the table
     /// of definitions.
     pub(super) fn function(&self, d: &Derivation, model: &Ident, params: &Ident) -> TokenStream {
-        let k = d.k();
+        let k = d.coefficient_count();
         let table: String = self
             .names
             .iter()

@@ -31,7 +31,7 @@ pub(super) fn items(
 
 /// N, K, K_DYNAMICS and the coefficients' names and definitions (text and exact terms).
 fn sizes_and_coefficients(d: &Derivation, coefficients: &Coefficients) -> TokenStream {
-    let (n, k, k_dyn) = (d.n(), d.k(), d.k_dynamics);
+    let (n, k, k_dyn) = (d.joint_count(), d.coefficient_count(), d.k_dynamics);
     let Coefficients {
         names, text, terms, ..
     } = coefficients;
@@ -54,7 +54,7 @@ fn sizes_and_coefficients(d: &Derivation, coefficients: &Coefficients) -> TokenS
 
 /// The entries of M, c, C and g, and the coefficients' definitions, as LaTeX.
 fn latex(d: &Derivation, coefficients: &Coefficients, formulas: &Formulas) -> TokenStream {
-    let (n, k) = (d.n(), d.k());
+    let (n, k) = (d.joint_count(), d.coefficient_count());
     let nn = n * n;
     let Formulas {
         m_latex,
@@ -123,7 +123,7 @@ fn operation_tables(d: &Derivation, dispatched: &[String]) -> TokenStream {
 
 /// The entries of M, c, C and g as text.
 fn formula_text(d: &Derivation, formulas: &Formulas) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     let nn = n * n;
     let Formulas {
         m_text,

@@ -46,7 +46,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, functions: &mut Dispatcher) -
     let Some(pr) = &d.programs.derivatives else {
         return TokenStream::new();
     };
-    let (n, k) = (d.n(), d.k());
+    let (n, k) = (d.joint_count(), d.coefficient_count());
     let vn = quote!(::dyngen::nalgebra::SVector<T, #n>);
     let vk = quote!(::dyngen::nalgebra::SVector<T, #k>);
     let mnn = quote!(::dyngen::nalgebra::SMatrix<T, #n, #n>);
@@ -104,7 +104,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, functions: &mut Dispatcher) -
 /// The outputs of the inverse program (∂τ/∂q, ∂τ/∂q̇, τ, without friction) as the
 /// triple (τ, ∂τ/∂q, ∂τ/∂q̇), friction added: F_v on ∂τ/∂q̇'s diagonal, F to τ.
 fn inverse_body(d: &Derivation, prog: &Program) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     program_body(d, prog, &["q", "qd", "qdd", "a"], |o, used| {
         let dq = matrix(n, &o[..n * n]);
         let mut dqd: Vec<TokenStream> = o[n * n..2 * n * n].to_vec();
@@ -150,7 +150,7 @@ fn friction_rate(
     i: usize,
     used: &mut BTreeSet<usize>,
 ) -> Option<TokenStream> {
-    let rate = d_dvar(f, 3 * d.n() + i);
+    let rate = d_dvar(f, 3 * d.joint_count() + i);
     if rate.terms.is_empty() {
         return None;
     }
@@ -186,7 +186,7 @@ pub(super) fn d_dvar(p: &PolyData, v: usize) -> PolyData {
 
 /// ∂g/∂q from its program.
 fn gravity_body(d: &Derivation, pr: &DerivativePrograms) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     program_body(d, &pr.gravity, &["q", "a"], |o, _| matrix(n, o))
 }
 
@@ -194,7 +194,7 @@ fn gravity_body(d: &Derivation, pr: &DerivativePrograms) -> TokenStream {
 /// friction), M and C q̇ + g from `forward_dynamics`'s one program where there is one,
 /// with the factors as a `dyngen::Ldlt`.
 fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     let pattern = mass_pattern(d);
     // L (zero on and above the diagonal and where M's zeros make it so) and the
     // reciprocal pivots.
@@ -234,7 +234,7 @@ fn factored_body(d: &Derivation, model: &Ident) -> TokenStream {
 /// copy, and in an unoptimised build, where every intermediate has a stack slot, the
 /// first one's frame is gone before the large one of the second is pushed.
 fn forward_body(d: &Derivation, model: &Ident) -> TokenStream {
-    let (n, pattern) = (d.n(), mass_pattern(d));
+    let (n, pattern) = (d.joint_count(), mass_pattern(d));
     let mut back = TokenStream::new();
     for i in 0..n {
         for j in (0..i).filter(|&j| pattern.l(i, j)) {
@@ -299,7 +299,7 @@ pub(super) fn trait_impl(d: &Derivation, names: &Names) -> TokenStream {
     if d.programs.derivatives.is_none() {
         return TokenStream::new();
     }
-    let (n, k) = (d.n(), d.k());
+    let (n, k) = (d.joint_count(), d.coefficient_count());
     let model = &names.model;
     let vn = quote!(::dyngen::nalgebra::SVector<f64, #n>);
     let vk = quote!(::dyngen::nalgebra::SVector<f64, #k>);

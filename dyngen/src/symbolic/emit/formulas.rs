@@ -21,7 +21,7 @@ impl Formulas {
     /// entries once). Plain data, no Symbolica: the entries are shared out among
     /// threads (the Panda's 49 C entries take seconds).
     pub(super) fn render(d: &Derivation) -> Formulas {
-        let n = d.n();
+        let n = d.joint_count();
         let lists: [(&[PolyData], bool); 4] = [
             (&d.mass, true),
             (&d.coriolis_vector, false),

@@ -68,7 +68,7 @@ const FORWARD_DYNAMICS_DOC: &str = "Forward dynamics q̈ = M⁻¹ (τ − C q̇ 
 /// Each function's signature and documentation around its body, one row of a table per
 /// function, in emission order.
 pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formulas) -> Functions {
-    let (n, k) = (d.n(), d.k());
+    let (n, k) = (d.joint_count(), d.coefficient_count());
     let scalar = quote!(T);
     let vn = quote!(::dyngen::nalgebra::SVector<T, #n>);
     let vk = quote!(::dyngen::nalgebra::SVector<T, #k>);
@@ -120,7 +120,7 @@ pub(super) fn items(d: &Derivation, model: &Ident, b: &Bodies, formulas: &Formul
 
 /// `friction(qd, a)`: always inlined, never dispatched (a few products).
 fn friction_item(d: &Derivation, body: &TokenStream) -> TokenStream {
-    let (n, k) = (d.n(), d.k());
+    let (n, k) = (d.joint_count(), d.coefficient_count());
     quote! {
         /// Joint friction F_v q̇ + F_c sign(q̇), sign(0) = 0 (zero where none is modelled).
         #[inline]
@@ -172,7 +172,7 @@ pub(super) fn bodies(d: &Derivation, model: &Ident) -> Bodies {
 
 /// M, g, C, C q̇ and τ from their optimised programs.
 fn program_bodies(d: &Derivation) -> [TokenStream; 5] {
-    let n = d.n();
+    let n = d.joint_count();
     let pr = &d.programs;
     [
         program_body(d, &pr.mass, &["q", "a"], |o, _| matrix(n, o)),
@@ -192,7 +192,7 @@ fn program_bodies(d: &Derivation) -> [TokenStream; 5] {
 /// Newton–Euler form), or [M upper triangle, c, g] assembled as M q̈ + c + g; friction
 /// added to both.
 fn tau_from_program(d: &Derivation, o: &[TokenStream], used: &mut BTreeSet<usize>) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     let a_start = d.a_start();
     let vi = var_ident(d);
     // Friction entries are single terms F·q̇_i, F·sign q̇_i: no intermediates.
@@ -245,7 +245,7 @@ fn tau_from_program(d: &Derivation, o: &[TokenStream], used: &mut BTreeSet<usize
 
 /// M, g, C, C q̇ and τ as monomial-CSE bodies of the expanded entries.
 fn monomial_bodies(d: &Derivation) -> [TokenStream; 5] {
-    let n = d.n();
+    let n = d.joint_count();
     let a_start = d.a_start();
     let vi = var_ident(d);
     let mut mb = Body::new(&vi);
@@ -280,7 +280,7 @@ fn monomial_bodies(d: &Derivation) -> [TokenStream; 5] {
 
 /// τ = M q̈ + c + g + friction as one monomial-CSE body (sharing across all of them).
 fn monomial_tau(d: &Derivation) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     let a_start = d.a_start();
     let vi = var_ident(d);
     let mut ib = Body::new(&vi);
@@ -344,7 +344,7 @@ fn regressor_with_friction(
     o: &[TokenStream],
     used: &mut BTreeSet<usize>,
 ) -> TokenStream {
-    let (n, k, a_start) = (d.n(), d.k(), d.a_start());
+    let (n, k, a_start) = (d.joint_count(), d.coefficient_count(), d.a_start());
     let mut entries: Vec<TokenStream> = o.to_vec();
     for (i, f) in d.friction.iter().enumerate() {
         for t in &f.terms {
@@ -370,7 +370,7 @@ fn regressor_with_friction(
 /// The regressor from the expanded τ: Y_ik = ∂τ_i/∂a_k. Built only where it is
 /// emitted: differentiating a large expanded τ costs seconds.
 fn expanded_regressor(d: &Derivation) -> TokenStream {
-    let (n, k, a_start) = (d.n(), d.k(), d.a_start());
+    let (n, k, a_start) = (d.joint_count(), d.coefficient_count(), d.a_start());
     let vi = var_ident(d);
     let mut yb = Body::new(&vi);
     let mut y = vec![quote!(T::zero()); n * k];

@@ -21,7 +21,7 @@ type Measured<'p> = (&'static str, (usize, usize), &'p Program, (usize, usize));
 /// The rows of `mass_matrix`, `coriolis_matrix`, `coriolis_vector`, `gravity`,
 /// `inverse_dynamics`, `nonlinear_effects` and, in the Newton–Euler form, `regressor`.
 pub(super) fn table(d: &Derivation) -> Vec<Row> {
-    let n = d.n();
+    let n = d.joint_count();
     let pr = &d.programs;
     let direct = matches!(pr.inverse_dynamics, InverseDynamics::Direct(_));
     let tau_extra = if direct { (0, 0) } else { (n * n, n * n + n) };
@@ -104,7 +104,7 @@ pub(super) fn table(d: &Derivation) -> Vec<Row> {
 /// The expanded entries of (τ, ∂τ/∂q, ∂τ/∂q̇) and of ∂g/∂q, differentiated term by
 /// term (before the reduction by s² + c² = 1, so a little longer than reduced).
 fn expanded_derivatives(d: &Derivation) -> (Vec<PolyData>, Vec<PolyData>) {
-    let n = d.n();
+    let n = d.joint_count();
     let along_q = |p: &PolyData, j: usize| -> PolyData {
         match d.kinds[j] {
             JointKind::Prismatic => d_dvar(p, 2 * n + j),
@@ -150,7 +150,7 @@ fn times(p: PolyData, v: usize, minus: bool) -> Vec<Term> {
 
 /// The number of revolute joints (one `sin_cos` each).
 pub(super) fn sin_cos_calls(d: &Derivation) -> usize {
-    (0..d.n())
+    (0..d.joint_count())
         .filter(|&i| d.kinds[i] == JointKind::Revolute)
         .count()
 }
@@ -158,7 +158,7 @@ pub(super) fn sin_cos_calls(d: &Derivation) -> usize {
 /// The joints whose sine or cosine the program reads (the prologue evaluates exactly
 /// those).
 fn sin_cos_joints(d: &Derivation, prog: &Program) -> BTreeSet<usize> {
-    let n = d.n();
+    let n = d.joint_count();
     let mut joints = BTreeSet::new();
     for ins in &prog.instrs {
         let mut look = |s: &Slot| {

@@ -46,7 +46,7 @@ pub(super) fn forward_inputs(
     model: &Ident,
     tail: impl Fn(&[TokenStream], &[TokenStream]) -> TokenStream,
 ) -> TokenStream {
-    let n = d.n();
+    let n = d.joint_count();
     let rhs: Vec<TokenStream> = (0..n)
         .map(|i| {
             let i = Literal::usize_unsuffixed(i);
@@ -86,7 +86,7 @@ pub(super) fn forward_inputs(
 /// The pattern of M as the forward solve gets it: from `forward_dynamics`'s program
 /// (M then C q̇ + g) where there is one, else from `mass_matrix`'s.
 pub(super) fn mass_pattern(d: &Derivation) -> Pattern {
-    let n = d.n();
+    let n = d.joint_count();
     let m = match &d.programs.forward {
         Some(prog) => written(prog),
         None => written(&d.programs.mass),

@@ -284,10 +284,12 @@ fn constants_agree_with_the_derivation() {
     let consts = constants(&file);
     let get = |name: &str| consts.iter().find(|c| c.0 == name).expect(name).1;
     assert_eq!(integer(get("N")), 3);
-    assert_eq!(integer(get("K")), d.k());
+    assert_eq!(integer(get("K")), d.coefficient_count());
     assert_eq!(integer(get("K_DYNAMICS")), d.k_dynamics);
     assert_eq!(integer(get("SIN_COS_CALLS")), 2, "two revolute joints");
-    let names: Vec<String> = (1..=d.k()).map(|i| format!("a{i}")).collect();
+    let names: Vec<String> = (1..=d.coefficient_count())
+        .map(|i| format!("a{i}"))
+        .collect();
     assert_eq!(strings(get("COEFFICIENT_NAMES")), names);
     assert_eq!(strings(get("PARAMETER_NAMES")), d.params);
     for (name, c) in &consts {
@@ -337,7 +339,7 @@ fn constants_agree_with_the_derivation() {
 /// The stage-2 variables of `d` at a state: s_i, c_i of the derivation's angle
 /// (q_i with its absorbed offset), q, q̇, q̈, sign q̇ (sign 0 = 0), then a.
 fn layout_values(d: &Derivation, q: &[f64], qd: &[f64], qdd: &[f64], a: &[f64]) -> Vec<f64> {
-    let n = d.n();
+    let n = d.joint_count();
     let angle = |i: usize| q[i] + d.absorbed_offset(i).unwrap_or(0.0);
     let sign = |x: f64| if x == 0.0 { 0.0 } else { x.signum() };
     let mut v = Vec::new();
@@ -384,9 +386,12 @@ fn assert_close(got: &[f64], want: &[f64], what: &str) {
 #[test]
 fn lowered_programs_compute_their_programs() {
     let d = arm();
-    let n = d.n();
+    let n = d.joint_count();
     let (q, qd) = (values(n, 0.4, 0.9), values(n, -0.7, 1.3));
-    let (qdd, a) = (values(n, 1.1, 0.6), values(d.k(), 0.2, 0.37));
+    let (qdd, a) = (
+        values(n, 1.1, 0.6),
+        values(d.coefficient_count(), 0.2, 0.37),
+    );
     let vars = layout_values(d, &q, &qd, &qdd, &a);
     let pr = &d.programs;
     let derivatives = pr.derivatives.as_ref().expect("derivatives: true");
@@ -447,9 +452,9 @@ fn a_hand_built_program_is_lowered_as_it_computes() {
     for op in ["cpu . mul_add", "cpu . mul_sub", "cpu . neg_mul_add"] {
         assert!(text.contains(op), "{op} in {text}");
     }
-    let n = d.n();
+    let n = d.joint_count();
     let zero = vec![0.0; n];
-    let a = values(d.k(), 0.3, 0.71);
+    let a = values(d.coefficient_count(), 0.3, 0.71);
     let vars = layout_values(d, &zero, &zero, &zero, &a);
     assert_close(
         &run(&body, &zero, &zero, &zero, &a),
@@ -485,7 +490,7 @@ fn term(num: i128, den: i128, vars: &[(usize, u16)]) -> Term {
 #[test]
 fn linear_bodies_compute_their_polynomials() {
     let d = planar();
-    let n = d.n();
+    let n = d.joint_count();
     let (s2, c2, qd1, qd2, sg1) = (1, n + 1, 3 * n, 3 * n + 1, 5 * n);
     let ak = |k: usize| d.a_start() + k;
     let entry = |extra: i128| PolyData {
@@ -509,7 +514,7 @@ fn linear_bodies_compute_their_polynomials() {
     assert_eq!(exprs[0].to_string(), exprs[2].to_string());
     let tokens = finish(d, body, &["q", "qd", "a"], vector(&exprs));
     let (q, qd) = (values(n, 0.2, 1.1), [0.8, -1.3]);
-    let a = values(d.k(), 0.5, 0.3);
+    let a = values(d.coefficient_count(), 0.5, 0.3);
     let vars = layout_values(d, &q, &qd, &[0.0; 2], &a);
     let want: Vec<f64> = entries.iter().map(|p| evaluate(p, &vars)).collect();
     assert_close(&run(&tokens, &q, &qd, &[0.0; 2], &a), &want, "linear");
@@ -737,6 +742,9 @@ fn the_arms_have_the_joints_the_tests_need() {
         ]
     );
     assert!(arm().absorbed_offset(0).is_some(), "q1 + 0.3 is absorbed");
-    assert!(arm().k() >= 6, "the hand-built program reads a1 … a6");
-    assert!(planar().k() >= 4);
+    assert!(
+        arm().coefficient_count() >= 6,
+        "the hand-built program reads a1 … a6"
+    );
+    assert!(planar().coefficient_count() >= 4);
 }

@@ -8,7 +8,7 @@ use quote::quote;
 
 /// The trait impl.
 pub(super) fn items(d: &Derivation, names: &Names) -> TokenStream {
-    let (n, k) = (d.n(), d.k());
+    let (n, k) = (d.joint_count(), d.coefficient_count());
     let Names { model, params, .. } = names;
     let name_str = model.to_string();
     quote! {

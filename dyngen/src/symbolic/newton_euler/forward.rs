@@ -116,13 +116,13 @@ struct JointRates {
 fn joint_rates(engine: &mut Engine, i: usize, terms: Terms) -> JointRates {
     let l = engine.layout;
     let qd = if terms.velocity {
-        let v = engine.graph.variable(l.qd(i));
+        let v = engine.graph.variable(l.velocity_index(i));
         engine.scalar(v)
     } else {
         Graded::new()
     };
     let qdd = if terms.acceleration {
-        let v = engine.graph.variable(l.qdd(i));
+        let v = engine.graph.variable(l.acceleration_index(i));
         engine.scalar(v)
     } else {
         Graded::new()

@@ -83,7 +83,11 @@ pub fn matrix_program(
         let half = engine.graph.constant(Ratio::new(1, 2));
         let mut m = vec![ZERO; n * n];
         for j in 0..n {
-            let var = if coriolis { l.qd(j) } else { l.qdd(j) };
+            let var = if coriolis {
+                l.velocity_index(j)
+            } else {
+                l.acceleration_index(j)
+            };
             let mut memo = HashMap::default();
             for i in 0..n {
                 if !coriolis && i > j {
@@ -108,11 +112,14 @@ fn q_direction(engine: &mut Engine, j: usize) -> Vec<(usize, Id)> {
     let l = engine.layout;
     match l.kinds[j] {
         JointKind::Revolute => {
-            let (s, c) = (engine.graph.variable(l.s(j)), engine.graph.variable(l.c(j)));
+            let (s, c) = (
+                engine.graph.variable(l.sin_index(j)),
+                engine.graph.variable(l.cos_index(j)),
+            );
             let minus_s = engine.graph.negate(s);
-            vec![(l.s(j), c), (l.c(j), minus_s)]
+            vec![(l.sin_index(j), c), (l.cos_index(j), minus_s)]
         }
-        JointKind::Prismatic => vec![(l.q(j), ONE)],
+        JointKind::Prismatic => vec![(l.position_index(j), ONE)],
     }
 }
 
@@ -172,7 +179,7 @@ fn forward_derivatives(engine: &mut Engine, tau: &[Id]) -> Vec<Id> {
     let mut outs = vec![ZERO; 2 * n * n];
     for j in 0..n {
         let along_q = q_direction(engine, j);
-        let along_qd = [(l.qd(j), ONE)];
+        let along_qd = [(l.velocity_index(j), ONE)];
         let (mut memo_q, mut memo_qd) = (HashMap::default(), HashMap::default());
         for i in 0..n {
             outs[i * n + j] = engine.graph.derivative_along(tau[i], &along_q, &mut memo_q);
@@ -200,7 +207,7 @@ fn reverse_derivatives(engine: &mut Engine, tau: &[Id]) -> Vec<Id> {
                 d = engine.graph.add(d, term);
             }
             outs[i * n + j] = d;
-            outs[n * n + i * n + j] = adjoint(l.qd(j));
+            outs[n * n + i * n + j] = adjoint(l.velocity_index(j));
         }
     }
     outs

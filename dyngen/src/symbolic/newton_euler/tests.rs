@@ -135,7 +135,7 @@ fn coefficient_values(d: &Derivation, value: &dyn Fn(&str) -> f64) -> Vec<f64> {
 
 /// State k: q, q̇, q̈ spread over (−1.5, 1.5) (prismatic positions halved).
 fn state(d: &Derivation, k: usize) -> [Vec<f64>; 3] {
-    let n = d.n();
+    let n = d.joint_count();
     let spread = |i: usize| 3.0 * (((k * 3 * n + i) as f64 + 0.5) * 0.754_877_666).fract() - 1.5;
     let q = (0..n)
         .map(|i| match d.kinds[i] {
@@ -153,7 +153,7 @@ fn state(d: &Derivation, k: usize) -> [Vec<f64>; 3] {
 /// The stage-2 variables: s_i, c_i (of q_i plus an absorbed offset), q_i, q̇_i, q̈_i,
 /// sign q̇_i, then a.
 fn variables(d: &Derivation, [q, qd, qdd]: &[Vec<f64>; 3], a: &[f64]) -> Vec<f64> {
-    let n = d.n();
+    let n = d.joint_count();
     let mut v = vec![0.0; d.a_start() + a.len()];
     for i in 0..n {
         let angle = q[i] + d.absorbed_offset(i).unwrap_or(0.0);
@@ -193,7 +193,7 @@ fn check_against_numeric(source: &str) {
     };
     let model = numeric_model(&d.spec, &value);
     let a = coefficient_values(&d, &value);
-    let n = d.n();
+    let n = d.joint_count();
     for k in 0..4 {
         let s = state(&d, k);
         let [q, qd, qdd] = &s;

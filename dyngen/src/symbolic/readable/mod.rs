@@ -67,7 +67,7 @@ pub struct Readable {
 
 /// The readable form of an entry that is linear in the coefficients.
 pub fn readable(d: &Derivation, p: &PolyData) -> Readable {
-    let n = d.n();
+    let n = d.joint_count();
     let by_group = by_coefficient(n, d.a_start(), p);
     let collected = collect_by_factor(n, &by_group);
     let mut groups = Vec::new();
