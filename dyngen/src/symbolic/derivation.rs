@@ -84,7 +84,7 @@ pub struct Derivation {
     /// Wall time of the derivation itself (inside the Symbolica session), seconds.
     pub seconds: f64,
     /// Optimised straight-line programs, one per generated function.
-    pub programs: Programs,
+    pub(crate) programs: Programs,
 }
 
 /// The optimised programs of the generated functions (outputs in row-major order).
@@ -159,7 +159,7 @@ impl Derivation {
         ring::GROUPS.len() * self.joint_count()
     }
     /// Joint `j`'s offset absorbed into its angle (radians): its s_j, c_j are sin and
-    /// cos of q_j + offset ([`setup::absorbed_offset`]); `None` for the other joints.
+    /// cos of q_j + offset (`setup::absorbed_offset`); `None` for the other joints.
     pub fn absorbed_offset(&self, j: usize) -> Option<f64> {
         setup::absorbed_offset(&self.spec, j)
     }

@@ -28,8 +28,6 @@ pub struct LinkMotion {
     pub omega: V3,
     /// v_i (the origin of frame i) in frame i.
     pub v: V3,
-    /// v_ci in frame i.
-    pub v_com: V3,
     /// p_ci in the base frame.
     pub p_com: V3,
 }
@@ -136,14 +134,12 @@ fn moving_frames_modified(l: &Layout, joints: &[JointPolys]) -> Vec<LinkMotion> 
         }
         omega = w_new;
         v = v_new;
-        let v_com = reduce3(add(&v, &cross(&omega, &j.com)), l);
         p = reduce3(add(&p, &mul(&r0, &offset, l)), l);
         r0 = mat_mul(&r0, &r, l);
         let p_com = reduce3(add(&p, &mul(&r0, &j.com, l)), l);
         out.push(LinkMotion {
             omega: omega.clone(),
             v: v.clone(),
-            v_com,
             p_com,
         });
     }
@@ -173,7 +169,6 @@ fn moving_frames_standard(layout: &Layout, joints: &[JointPolys]) -> Vec<LinkMot
         omega = mul_t(&r, &w_in, l);
         let r_link: V3 = [j.a.clone(), &j.d * &j.sin_alpha, &j.d * &j.cos_alpha];
         v = reduce3(add(&mul_t(&r, &v_in, l), &cross(&omega, &r_link)), l);
-        let v_com = reduce3(add(&v, &cross(&omega, &j.com)), l);
 
         let step: V3 = [&j.a * &j.cos_theta, &j.a * &j.sin_theta, j.d.clone()];
         p = reduce3(add(&p, &mul(&r0, &step, l)), l);
@@ -182,7 +177,6 @@ fn moving_frames_standard(layout: &Layout, joints: &[JointPolys]) -> Vec<LinkMot
         out.push(LinkMotion {
             omega: omega.clone(),
             v: v.clone(),
-            v_com,
             p_com,
         });
     }

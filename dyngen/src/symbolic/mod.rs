@@ -6,17 +6,17 @@
 //! The data flow, one module a step:
 //! 1. the description is parsed and validated into a [`spec::RobotSpec`]
 //!    ([`crate::syntax`], before this module); [`derive()`] (`pipeline`) runs the rest;
-//! 2. [`setup`]: the polynomial [`ring`] (s_i, c_i, q_i, q̇_i, q̈_i, sign q̇_i, then the
+//! 2. `setup`: the polynomial `ring` (s_i, c_i, q_i, q̇_i, q̈_i, sign q̇_i, then the
 //!    model's parameters) and every joint's values in it, constant angles made exact;
-//! 3. [`kinematics`]: the moving frames (ω_i, v_i, p_ci), general (URDF) joints placed by
-//!    [`placement`];
+//! 3. `kinematics`: the moving frames (ω_i, v_i, p_ci), general (URDF) joints placed by
+//!    `placement`;
 //! 4. `expansion`, stage 1: T and U, M = ∂²T/∂q̇², g = ∂U/∂q and friction by
-//!    [`lagrange`], in the parameters, every product reduced modulo s_i² + c_i² − 1;
-//! 5. [`regroup`]: the dynamic coefficients a_k, in which every entry is linear;
+//!    `lagrange`, in the parameters, every product reduced modulo s_i² + c_i² − 1;
+//! 5. `regroup`: the dynamic coefficients a_k, in which every entry is linear;
 //!    `expansion`, stage 2: M, g, U in the a_k, C by Christoffel symbols, c = C q̇, τ, T;
-//! 6. [`newton_euler`]: customised Newton–Euler programs in the a_k (τ, c, g, c + g, M
+//! 6. `newton_euler`: customised Newton–Euler programs in the a_k (τ, c, g, c + g, M
 //!    by composite rigid bodies, C, forward dynamics, the regressor, the derivatives);
-//! 7. [`optimize`]: programs of the expanded closed forms; `programs` chooses one
+//! 7. `optimize`: programs of the expanded closed forms; `programs` chooses one
 //!    program for each function (the smaller, where both forms are built);
 //! 8. `verify`: every program and closed form against [`crate::numeric`] on the same
 //!    robot: nothing unchecked is emitted;
@@ -31,24 +31,24 @@ mod budget;
 mod derivation;
 pub mod emit;
 mod expansion;
-pub mod kinematics;
-pub mod lagrange;
-pub mod newton_euler;
-pub mod optimize;
+mod kinematics;
+mod lagrange;
+mod newton_euler;
+mod optimize;
 mod pipeline;
-pub mod placement;
+mod placement;
 mod programs;
 pub mod readable;
-pub mod regroup;
-pub mod ring;
+mod regroup;
+mod ring;
 pub mod session;
-pub mod setup;
+mod setup;
 pub mod text;
 mod timing;
 mod verify;
 pub use crate::syntax::spec;
 pub use budget::Budget;
-pub use derivation::{
-    Derivation, DerivativePrograms, DeriveError, InverseDynamics, PolyData, Programs, Term,
-};
+pub use derivation::{Derivation, DeriveError, PolyData, Term};
+pub(crate) use derivation::{DerivativePrograms, InverseDynamics, Programs};
 pub use pipeline::derive;
+pub use setup::TailVar;

@@ -111,7 +111,7 @@ pub fn tail_name(t: &TailVar) -> String {
 
 /// A coefficient as text: `3`, `1/2`, or, for one with more digits than an `f64`
 /// holds (from the sine or cosine of a constant angle), its decimal value.
-pub fn number(r: Ratio) -> String {
+pub(crate) fn number(r: Ratio) -> String {
     const DIGITS: i128 = 1 << 53;
     if r.den > DIGITS || r.num.abs() > DIGITS {
         format!("{}", r.to_f64())

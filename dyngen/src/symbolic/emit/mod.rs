@@ -1,32 +1,32 @@
 //! Code emission: a [`Derivation`] → straight-line Rust, the last step of the pipeline.
 //!
-//! [`emit`] writes, for a model `R` with parameter struct `RParams`:
-//! - [`params`]: `struct RParams` (one `f64` per symbolic value) with `from_values`;
-//! - [`constants`]: N, K, the coefficients' definitions, every entry's formula as text
-//!   and LaTeX ([`formulas`]), the operation tables ([`operations`]);
-//! - [`coefficients`]: `coefficients(p)`, the physical parameters → a;
-//! - [`functions`]: M, C, c = C q̇, g, the nonlinear effects, τ, friction, the energies,
-//!   the regressor Y and the forward dynamics (with the LDLᵀ solve of [`solve`]), each
-//!   generic over the scalar and CPU-dispatched ([`dispatch`]); their bodies are
-//!   optimised programs lowered by [`program`], or [`body`]'s monomial-CSE bodies;
-//! - [`numeric_model`]: `model(p)`, the same robot for `dyngen::numeric`;
-//! - [`derivatives`]: with `derivatives: true`, ∂τ/∂(q, q̇), ∂g/∂q and ∂q̈/∂(q, q̇, τ),
+//! [`emit()`] writes, for a model `R` with parameter struct `RParams`:
+//! - `params`: `struct RParams` (one `f64` per symbolic value) with `from_values`;
+//! - `constants`: N, K, the coefficients' definitions, every entry's formula as text
+//!   and LaTeX (`formulas`), the operation tables (`operations`);
+//! - `coefficients`: `coefficients(p)`, the physical parameters → a;
+//! - `functions`: M, C, c = C q̇, g, the nonlinear effects, τ, friction, the energies,
+//!   the regressor Y and the forward dynamics (with the LDLᵀ solve of `solve`), each
+//!   generic over the scalar and CPU-dispatched (`dispatch`); their bodies are
+//!   optimised programs lowered by `program`, or `body`'s monomial-CSE bodies;
+//! - `numeric_model`: `model(p)`, the same robot for `dyngen::numeric`;
+//! - `derivatives`: with `derivatives: true`, ∂τ/∂(q, q̇), ∂g/∂q and ∂q̈/∂(q, q̇, τ),
 //!   and `impl dyngen::Derivatives<N, K>`;
-//! - [`trait_impl`]: `impl dyngen::Dynamics<N, K>`.
+//! - `trait_impl`: `impl dyngen::Dynamics<N, K>`.
 
-pub mod body;
-pub mod coefficients;
-pub mod constants;
-pub mod derivatives;
-pub mod dispatch;
-pub mod formulas;
-pub mod functions;
-pub mod numeric_model;
-pub mod operations;
-pub mod params;
-pub mod program;
-pub mod solve;
-pub mod trait_impl;
+mod body;
+mod coefficients;
+mod constants;
+mod derivatives;
+mod dispatch;
+mod formulas;
+mod functions;
+mod numeric_model;
+mod operations;
+mod params;
+mod program;
+mod solve;
+mod trait_impl;
 
 #[cfg(test)]
 mod test_eval;
