@@ -38,6 +38,8 @@ pub mod numeric;
 pub mod symbolic;
 #[cfg(feature = "parser")]
 pub mod syntax;
+#[doc(hidden)]
+pub mod test_kit;
 pub mod trig;
 #[cfg(feature = "parser")]
 pub mod urdf;

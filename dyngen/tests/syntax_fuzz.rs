@@ -14,26 +14,8 @@
 //! Run with `cargo test -p dyngen --features syntax`.
 
 use dyngen::syntax::{parse_str, Description, Errors};
+use dyngen::test_kit::SplitMix64;
 use std::time::{Duration, Instant};
-
-/// SplitMix64.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
-        &v[self.below(v.len())]
-    }
-}
 
 fn seed() -> u64 {
     std::env::var("DYNGEN_FUZZ_SEED")
@@ -225,7 +207,7 @@ fn lex(text: &str) -> Vec<String> {
 }
 
 /// One random edit of a token list.
-fn mutate(tokens: &mut Vec<String>, rng: &mut Rng) {
+fn mutate(tokens: &mut Vec<String>, rng: &mut SplitMix64) {
     if tokens.is_empty() {
         tokens.push(rng.pick(VOCABULARY).to_string());
         return;
@@ -362,7 +344,7 @@ fn budget_and_physics_reach_the_limits() {
 
 #[test]
 fn mutated_descriptions() {
-    let mut rng = Rng(seed());
+    let mut rng = SplitMix64(seed());
     let lexed: Vec<Vec<String>> = SEEDS.iter().map(|s| lex(s)).collect();
     let (mut ok, mut err) = (0, 0);
     for _ in 0..cases(3000) {
@@ -381,12 +363,12 @@ fn mutated_descriptions() {
 
 #[test]
 fn random_numbers() {
-    let mut rng = Rng(seed() ^ 1);
+    let mut rng = SplitMix64(seed() ^ 1);
     let suffixes = ["", "deg", "rad", "f64", "e", "e-", "u8", "_"];
     for _ in 0..cases(400) {
-        let int = ((rng.next() as u128) << 64 | rng.next() as u128) >> rng.below(128);
-        let frac = rng.next() >> rng.below(64);
-        let exp = rng.next() as i64 >> rng.below(64);
+        let int = ((rng.next_u64() as u128) << 64 | rng.next_u64() as u128) >> rng.below(128);
+        let frac = rng.next_u64() >> rng.below(64);
+        let exp = rng.next_u64() as i64 >> rng.below(64);
         let pow = rng.below(40);
         let suffix = rng.pick(&suffixes);
         for v in [
@@ -411,7 +393,7 @@ fn random_numbers() {
 
 #[test]
 fn random_text() {
-    let mut rng = Rng(seed() ^ 2);
+    let mut rng = SplitMix64(seed() ^ 2);
     let alphabet: Vec<char> = (' '..='~')
         .chain([
             '\n',

@@ -1,29 +1,7 @@
 //! Models and helpers shared by the unit tests of this module.
 use crate::model::{Convention, JointKind, Link, Model};
 
-/// splitmix64: a tiny deterministic PRNG.
-pub struct SplitMix64(pub u64);
-
-impl SplitMix64 {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    pub fn vec(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
-        (0..n).map(|_| self.range(lo, hi)).collect()
-    }
-}
+pub use crate::test_kit::SplitMix64;
 
 pub const L1: f64 = 0.7;
 pub const L2: f64 = 0.5;
@@ -60,15 +38,15 @@ pub fn planar_2r() -> Model {
 /// inequalities: R·diag(principal)·Rᵀ with a random rotation.
 pub fn random_inertia(rng: &mut SplitMix64) -> [f64; 6] {
     use nalgebra::{Matrix3, Rotation3, Vector3};
-    let a = rng.range(0.01, 0.2);
-    let b = rng.range(0.01, 0.2);
-    let c = rng.range(0.3, 1.0) * (a + b).min(0.2); // c < a + b keeps it physical
+    let a = rng.uniform(0.01, 0.2);
+    let b = rng.uniform(0.01, 0.2);
+    let c = rng.uniform(0.3, 1.0) * (a + b).min(0.2); // c < a + b keeps it physical
     let axis = Vector3::new(
-        rng.range(-1.0, 1.0),
-        rng.range(-1.0, 1.0),
-        rng.range(0.1, 1.0),
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(0.1, 1.0),
     );
-    let rot = Rotation3::from_scaled_axis(axis.normalize() * rng.range(0.2, 3.0));
+    let rot = Rotation3::from_scaled_axis(axis.normalize() * rng.uniform(0.2, 3.0));
     let i =
         rot.matrix() * Matrix3::from_diagonal(&Vector3::new(a, b, c)) * rot.matrix().transpose();
     crate::model::inertia_entries(&i)
@@ -99,15 +77,15 @@ pub fn arm_6dof() -> Model {
         .zip(alphas)
         .map(|(&kind, alpha)| Link {
             kind,
-            theta: rng.range(-0.5, 0.5),
-            d: rng.range(0.05, 0.4),
-            a: rng.range(-0.3, 0.4),
+            theta: rng.uniform(-0.5, 0.5),
+            d: rng.uniform(0.05, 0.4),
+            a: rng.uniform(-0.3, 0.4),
             alpha,
-            mass: rng.range(0.5, 5.0),
+            mass: rng.uniform(0.5, 5.0),
             com: [
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
             ],
             inertia: random_inertia(&mut rng),
             ..Default::default()
@@ -133,31 +111,31 @@ pub fn random_dh_arm(seed: u64, n: usize, convention: Convention) -> Model {
             } else {
                 JointKind::Revolute
             },
-            theta: rng.range(-3.0, 3.0),
-            d: rng.range(-0.4, 0.4),
-            a: rng.range(-0.4, 0.4),
-            alpha: rng.range(-3.0, 3.0),
-            mass: rng.range(0.5, 5.0),
+            theta: rng.uniform(-3.0, 3.0),
+            d: rng.uniform(-0.4, 0.4),
+            a: rng.uniform(-0.4, 0.4),
+            alpha: rng.uniform(-3.0, 3.0),
+            mass: rng.uniform(0.5, 5.0),
             com: [
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
             ],
             inertia: random_inertia(&mut rng),
-            viscous: rng.range(0.0, 0.5),
-            coulomb: rng.range(0.0, 0.3),
-            rotor_inertia: rng.range(0.0, 0.2),
+            viscous: rng.uniform(0.0, 0.5),
+            coulomb: rng.uniform(0.0, 0.3),
+            rotor_inertia: rng.uniform(0.0, 0.2),
             ..Default::default()
         })
         .collect();
     let base = compose(&[
-        Transform::Trans([rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.5]),
-        Transform::RotX(rng.range(-1.0, 1.0)),
-        Transform::RotZ(rng.range(-3.0, 3.0)),
+        Transform::Trans([rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.5]),
+        Transform::RotX(rng.uniform(-1.0, 1.0)),
+        Transform::RotZ(rng.uniform(-3.0, 3.0)),
     ]);
     let tool = compose(&[
-        Transform::Trans([0.05, rng.range(-0.1, 0.1), 0.12]),
-        Transform::RotY(rng.range(-1.0, 1.0)),
+        Transform::Trans([0.05, rng.uniform(-0.1, 0.1), 0.12]),
+        Transform::RotY(rng.uniform(-1.0, 1.0)),
     ]);
     Model {
         links,
@@ -220,16 +198,16 @@ pub fn general_arm() -> Model {
             alpha: 1.1,
             origin,
             axis,
-            mass: rng.range(0.5, 4.0),
+            mass: rng.uniform(0.5, 4.0),
             com: [
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
-                rng.range(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
             ],
             inertia: random_inertia(&mut rng),
-            viscous: rng.range(0.0, 0.5),
-            coulomb: rng.range(0.0, 0.3),
-            rotor_inertia: rng.range(0.0, 0.2),
+            viscous: rng.uniform(0.0, 0.5),
+            coulomb: rng.uniform(0.0, 0.3),
+            rotor_inertia: rng.uniform(0.0, 0.2),
             limits: crate::model::JointLimits {
                 lower: -2.0,
                 upper: 2.0,
@@ -247,7 +225,8 @@ pub fn general_arm() -> Model {
     }
 }
 
-/// Relative closeness: |a − b| ≤ tol·max(1, |b|).
+/// Relative closeness: |a − b| ≤ tol·max(1, |b|), the relative error
+/// ([`crate::test_kit::relative_error`]) of one number with floor 1.
 pub fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol * b.abs().max(1.0)
+    crate::test_kit::relative_error(&[a], &[b], 1.0) <= tol
 }

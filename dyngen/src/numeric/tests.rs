@@ -305,19 +305,10 @@ fn inverse_dynamics_decomposes() {
     }
 }
 
-/// Worst |a − b| over max |b| (0 when both are zero).
+/// Worst |a − b| over max |b| (0 when both are zero): the relative error without a
+/// floor.
 fn rel(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let err = a
-        .iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    if err == 0.0 {
-        0.0
-    } else {
-        err / scale
-    }
+    crate::test_kit::relative_error(a, b, 0.0)
 }
 
 /// Random DH arms (3–7 joints, mixed revolute and prismatic, turned bases, tools,

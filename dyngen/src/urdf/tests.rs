@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::model::compose;
+use crate::test_kit::SplitMix64;
 use std::f64::consts::FRAC_PI_2;
 
 fn opts<'a>(last: Option<&'a str>, lock: &'a [(String, f64)]) -> Options<'a> {
@@ -684,22 +685,6 @@ fn deep_held_tail_is_merged() {
     assert_eq!(sel.moving, n);
 }
 
-/// xorshift64*: a fixed sequence, so a failure reproduces.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
-
 /// Markup, names and numbers the mutations insert.
 const TOKENS: &[&str] = &[
     "<",
@@ -799,7 +784,7 @@ fn mutation_seed() -> Vec<char> {
 /// One random edit of `text` at a random place: a cut, an inserted token, a changed
 /// character, a copied run, or (always, when `values_only`) an attribute's value
 /// replaced, which keeps the XML well-formed so that the later steps see it.
-fn mutate(text: &mut Vec<char>, rng: &mut Rng, values_only: bool) {
+fn mutate(text: &mut Vec<char>, rng: &mut SplitMix64, values_only: bool) {
     let at = rng.below(text.len() + 1);
     let len = 1 + rng.below(12);
     let end = (at + len).min(text.len());
@@ -864,7 +849,8 @@ fn random_mutations_never_panic() {
         Some("tool_joint"),
         Some("nope"),
     ];
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    // A fixed sequence, so a failure reproduces.
+    let mut rng = SplitMix64(0x0BAD_0F11E5);
     let (mut oks, mut errs) = (0, 0);
     for round in 0..500 {
         let mut text = seed.clone();
