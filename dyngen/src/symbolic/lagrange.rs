@@ -115,3 +115,7 @@ pub fn christoffel_coriolis(l: &Layout, m: &[Poly]) -> Vec<Poly> {
     }
     c
 }
+
+#[cfg(test)]
+#[path = "lagrange_tests.rs"]
+mod tests;

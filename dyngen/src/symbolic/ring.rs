@@ -248,3 +248,7 @@ pub fn dot(a: &V3, b: &V3) -> Poly {
 pub fn add(a: &V3, b: &V3) -> V3 {
     [&a[0] + &b[0], &a[1] + &b[1], &a[2] + &b[2]]
 }
+
+#[cfg(test)]
+#[path = "ring_tests.rs"]
+mod tests;
