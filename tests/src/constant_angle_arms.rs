@@ -1,7 +1,6 @@
 //! The arms with constant angles that are not multiples of 90° (twists, joint offsets,
 //! a prismatic joint's θ) of `tests/tests/constant_angles.rs`, which checks them, and
-//! of the benchmark (`robots/benches/dynamics.rs` includes this file by path, since
-//! `robots` cannot depend on this crate).
+//! of the benchmark (`robots/benches/dynamics.rs`).
 
 use dyngen_macros::dynamics;
 

@@ -1,5 +1,8 @@
 //! Shared checks for the integration tests: every generated model against the
-//! numeric reference (`dyngen::numeric`) and against physical properties.
+//! numeric reference (`dyngen::numeric`) and against physical properties. The seeded
+//! generator and the relative error (`dyngen::test_kit`, re-exported here), the
+//! states, the constant-angle arms and the dual numbers serve the benchmark of
+//! `robots` and the programs in `tools/` too.
 
 pub mod constant_angle_arms;
 pub mod dual;
@@ -8,50 +11,21 @@ pub mod interval;
 use dyngen::{Dynamics, JointKind, Model};
 use nalgebra::{SMatrix, SVector};
 
-/// A small deterministic generator (SplitMix64), so every run sees the same states.
-pub struct Rng(pub u64);
+pub use dyngen::test_kit::{random_inertia, relative_error, SplitMix64};
 
-impl Rng {
-    /// Next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+/// The seed of the benchmark's ring of states (`robots/benches/dynamics.rs`), which
+/// `tools/src/bin/pinocchio_states.rs` draws again for the comparison with Pinocchio.
+pub const BENCHMARK_SEED: u64 = 0x5EED_BE9C;
 
-/// max |a − b| / max(max |b|, floor).
-pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let scale = b.iter().fold(floor, |m, x| m.max(x.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
-}
-
-/// A random state (q, q̇, q̈): revolute angles in [−π, π], prismatic strokes in
-/// `stroke`, rates and accelerations in [−2, 2].
+/// A random state (q, q̇, q̈) of `model` ([`SplitMix64::state`]): revolute angles in
+/// [−π, π), prismatic strokes in `stroke`, rates and accelerations in [−2, 2).
 pub fn random_state<const N: usize>(
     model: &Model,
-    rng: &mut Rng,
+    rng: &mut SplitMix64,
     stroke: (f64, f64),
 ) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
-    let mut q = SVector::<f64, N>::zeros();
-    for i in 0..N {
-        q[i] = match model.links[i].kind {
-            JointKind::Revolute => rng.range(-std::f64::consts::PI, std::f64::consts::PI),
-            JointKind::Prismatic => rng.range(stroke.0, stroke.1),
-        };
-    }
-    let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-    let qdd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+    let kinds: Vec<JointKind> = model.links.iter().map(|l| l.kind).collect();
+    let [q, qd, qdd] = rng.state::<N>(&kinds, stroke);
     (q, qd, qdd)
 }
 
@@ -77,7 +51,7 @@ pub fn against_numeric<R: Dynamics<N, K>, const N: usize, const K: usize>(
 ) -> Agreement {
     let model = R::model(params);
     let a = R::coefficients(params);
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut worst = Agreement::default();
     for _ in 0..count {
         let (q, qd, qdd) = random_state::<N>(&model, &mut rng, stroke);
@@ -85,19 +59,25 @@ pub fn against_numeric<R: Dynamics<N, K>, const N: usize, const K: usize>(
         let m_ref = dyngen::numeric::mass_matrix(&model, q.as_slice()).expect("lengths");
         worst.mass = worst
             .mass
-            .max(rel_err(m.as_slice(), m_ref.as_slice(), 1e-300));
+            .max(relative_error(m.as_slice(), m_ref.as_slice(), 1e-300));
         let g = R::gravity(&q, &a);
         let g_ref = dyngen::numeric::gravity(&model, q.as_slice()).expect("lengths");
-        worst.gravity = worst.gravity.max(rel_err(g.as_slice(), &g_ref, 1e-300));
+        worst.gravity = worst
+            .gravity
+            .max(relative_error(g.as_slice(), &g_ref, 1e-300));
         let c = R::coriolis_vector(&q, &qd, &a);
         let c_ref =
             dyngen::numeric::coriolis_vector(&model, q.as_slice(), qd.as_slice()).expect("lengths");
-        worst.coriolis = worst.coriolis.max(rel_err(c.as_slice(), &c_ref, 1e-300));
+        worst.coriolis = worst
+            .coriolis
+            .max(relative_error(c.as_slice(), &c_ref, 1e-300));
         let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
         let tau_ref =
             dyngen::numeric::inverse_dynamics(&model, q.as_slice(), qd.as_slice(), qdd.as_slice())
                 .expect("lengths");
-        worst.tau = worst.tau.max(rel_err(tau.as_slice(), &tau_ref, 1e-300));
+        worst.tau = worst
+            .tau
+            .max(relative_error(tau.as_slice(), &tau_ref, 1e-300));
     }
     worst
 }
@@ -127,7 +107,7 @@ pub fn physics<R: Dynamics<N, K>, const N: usize, const K: usize>(
 ) -> Physics {
     let model = R::model(params);
     let a = R::coefficients(params);
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut out = Physics {
         min_eig_ratio: f64::INFINITY,
         ..Default::default()
@@ -156,35 +136,19 @@ pub fn physics<R: Dynamics<N, K>, const N: usize, const K: usize>(
         let split = m * qdd + c * qd + R::gravity(&q, &a) + R::friction(&qd, &a);
         out.split = out
             .split
-            .max(rel_err(tau.as_slice(), split.as_slice(), 1e-300));
+            .max(relative_error(tau.as_slice(), split.as_slice(), 1e-300));
         let cv = R::coriolis_vector(&q, &qd, &a);
         out.cqd = out
             .cqd
-            .max(rel_err((c * qd).as_slice(), cv.as_slice(), 1e-300));
+            .max(relative_error((c * qd).as_slice(), cv.as_slice(), 1e-300));
     }
     out
-}
-
-/// A random, physically valid inertia tensor `[xx, yy, zz, xy, xz, yz]`: principal
-/// moments that satisfy the triangle inequality, rotated by a random rotation.
-pub fn random_inertia(rng: &mut Rng) -> [f64; 6] {
-    let (a, b) = (rng.range(0.01, 0.5), rng.range(0.01, 0.5));
-    let c = rng.range((a - b).abs() + 0.001, a + b);
-    let r = nalgebra::Rotation3::from_euler_angles(
-        rng.range(-3.0, 3.0),
-        rng.range(-1.5, 1.5),
-        rng.range(-3.0, 3.0),
-    );
-    let i = r.matrix()
-        * nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c))
-        * r.matrix().transpose();
-    dyngen::model::inertia_entries(&i)
 }
 
 /// Random values for parameters named by dyngen's conventions: `m*` masses,
 /// `cx*`/`cy*`/`cz*` centres of mass, `Ixx*`…`Iyz*` inertias (a valid tensor per
 /// link), `g0` = 9.81, anything else a length in [0.1, 0.6].
-pub fn random_params(names: &[&str], rng: &mut Rng) -> Vec<f64> {
+pub fn random_params(names: &[&str], rng: &mut SplitMix64) -> Vec<f64> {
     let mut tensors: std::collections::HashMap<String, [f64; 6]> = Default::default();
     names
         .iter()
@@ -199,12 +163,12 @@ pub fn random_params(names: &[&str], rng: &mut Rng) -> Vec<f64> {
                 return 9.81;
             }
             if name.starts_with('m') && name[1..].chars().all(|c| c.is_ascii_digit()) {
-                return rng.range(0.5, 5.0);
+                return rng.uniform(0.5, 5.0);
             }
             if name.starts_with("cx") || name.starts_with("cy") || name.starts_with("cz") {
-                return rng.range(-0.3, 0.3);
+                return rng.uniform(-0.3, 0.3);
             }
-            rng.range(0.1, 0.6)
+            rng.uniform(0.1, 0.6)
         })
         .collect()
 }
@@ -234,7 +198,7 @@ pub fn extended<R: Dynamics<N, K>, const N: usize, const K: usize>(
 ) -> Extended {
     let model = R::model(params);
     let a = R::coefficients(params);
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut out = Extended::default();
     let (q0, _, _) = random_state::<N>(&model, &mut rng, stroke);
     let u0 = R::potential_energy(&q0, &a);
@@ -245,14 +209,16 @@ pub fn extended<R: Dynamics<N, K>, const N: usize, const K: usize>(
         let back = R::forward_dynamics(&q, &qd, &tau, &a).expect("M positive definite");
         out.forward_inverse =
             out.forward_inverse
-                .max(rel_err(back.as_slice(), qdd.as_slice(), 1e-300));
+                .max(relative_error(back.as_slice(), qdd.as_slice(), 1e-300));
         let ya = R::regressor(&q, &qd, &qdd) * a;
         out.regressor = out
             .regressor
-            .max(rel_err(ya.as_slice(), tau.as_slice(), 1e-300));
+            .max(relative_error(ya.as_slice(), tau.as_slice(), 1e-300));
         let f = R::friction(&qd, &a);
         let f_ref = dyngen::numeric::friction(&model, qd.as_slice()).expect("lengths");
-        out.friction = out.friction.max(rel_err(f.as_slice(), &f_ref, 1e-12));
+        out.friction = out
+            .friction
+            .max(relative_error(f.as_slice(), &f_ref, 1e-12));
         let t = R::kinetic_energy(&q, &qd, &a);
         let t_ref =
             dyngen::numeric::kinetic_energy(&model, q.as_slice(), qd.as_slice()).expect("lengths");
@@ -355,17 +321,23 @@ pub fn against_fixture<R: Dynamics<N, K>, const N: usize, const K: usize>(
     for s in states {
         let (q, qd, qdd) = (vecn(&s["q"]), vecn(&s["qd"]), vecn(&s["qdd"]));
         let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
-        w.tau = w
-            .tau
-            .max(rel_err(tau.as_slice(), vecn(&s["tau"]).as_slice(), 1e-12));
+        w.tau = w.tau.max(relative_error(
+            tau.as_slice(),
+            vecn(&s["tau"]).as_slice(),
+            1e-12,
+        ));
         let g = R::gravity(&q, &a);
-        w.gravity = w
-            .gravity
-            .max(rel_err(g.as_slice(), vecn(&s["g"]).as_slice(), 1e-12));
+        w.gravity = w.gravity.max(relative_error(
+            g.as_slice(),
+            vecn(&s["g"]).as_slice(),
+            1e-12,
+        ));
         let c = R::coriolis_vector(&q, &qd, &a);
-        w.coriolis = w
-            .coriolis
-            .max(rel_err(c.as_slice(), vecn(&s["Cqd"]).as_slice(), 1e-12));
+        w.coriolis = w.coriolis.max(relative_error(
+            c.as_slice(),
+            vecn(&s["Cqd"]).as_slice(),
+            1e-12,
+        ));
         let m = R::mass_matrix(&q, &a);
         let m_ref: Vec<f64> = s["M"]
             .as_array()
@@ -379,7 +351,9 @@ pub fn against_fixture<R: Dynamics<N, K>, const N: usize, const K: usize>(
             })
             .collect();
         // Row-major reference against M's transpose in column-major storage.
-        w.mass = w.mass.max(rel_err(m.transpose().as_slice(), &m_ref, 1e-12));
+        w.mass = w
+            .mass
+            .max(relative_error(m.transpose().as_slice(), &m_ref, 1e-12));
     }
     w
 }

@@ -74,7 +74,7 @@ fn regressor_rank<R: Dynamics<N, K>, const N: usize, const K: usize>(
     stroke: (f64, f64),
 ) -> usize {
     let model = R::model(params);
-    let mut rng = Rng(4);
+    let mut rng = SplitMix64(4);
     let mut rows = Vec::new();
     for _ in 0..states {
         let (q, qd, qdd) = random_state::<N>(&model, &mut rng, stroke);
@@ -164,7 +164,7 @@ macro_rules! numeric_and_physics {
                 against_numeric::<R, N, K>(&p, 50, 3, $stroke),
                 stringify!($name),
             );
-            let mut rng = Rng(8);
+            let mut rng = SplitMix64(8);
             for seed in 0..3 {
                 let values = random_params(&<$robot>::PARAMETER_NAMES, &mut rng);
                 let p = <<R as Dynamics<N, K>>::Params>::from_values(

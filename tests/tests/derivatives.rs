@@ -15,10 +15,9 @@ use dyngen_tests::dual::Dual;
 use dyngen_tests::*;
 use nalgebra::{SMatrix, SVector};
 
-/// Worst |x − y| / max(1, max |y|) over the entries.
+/// Worst |x − y| / max(1, max |y|) over the entries: the relative error with floor 1.
 fn rel<const R: usize, const C: usize>(x: &SMatrix<f64, R, C>, y: &SMatrix<f64, R, C>) -> f64 {
-    let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-    (x - y).iter().fold(0.0f64, |m, v| m.max(v.abs())) / scale
+    relative_error(x.as_slice(), y.as_slice(), 1.0)
 }
 
 /// v with direction `i` seeded (derivative 1 there) where `seed`, else constant.
@@ -101,7 +100,7 @@ macro_rules! derivative_tests {
                 let model = <R as Dynamics<N, K>>::model(&p);
                 let a = <R as Dynamics<N, K>>::coefficients(&p);
                 let ad: SVector<Dual<1>, K> = a.map(Dual::constant);
-                let mut rng = Rng(61);
+                let mut rng = SplitMix64(61);
                 let (mut dual, mut diff, mut same) = (0.0f64, 0.0f64, 0.0f64);
                 for _ in 0..20 {
                     let (q, qd, qdd) = random_state::<N>(&model, &mut rng, $stroke);
@@ -152,7 +151,7 @@ macro_rules! derivative_tests {
                 let model = <R as Dynamics<N, K>>::model(&p);
                 let a = <R as Dynamics<N, K>>::coefficients(&p);
                 let ad: SVector<Dual<1>, K> = a.map(Dual::constant);
-                let mut rng = Rng(62);
+                let mut rng = SplitMix64(62);
                 let (mut dual, mut asym, mut diff) = (0.0f64, 0.0f64, 0.0f64);
                 for _ in 0..20 {
                     let (q, _, _) = random_state::<N>(&model, &mut rng, $stroke);
@@ -188,7 +187,7 @@ macro_rules! derivative_tests {
                 let a = <R as Dynamics<N, K>>::coefficients(&p);
                 let ad: SVector<Dual<1>, K> = a.map(Dual::constant);
                 let slope = jacobian(|j| R::friction(&seeded(&V::zeros(), Some(j)), &ad));
-                let mut rng = Rng(63);
+                let mut rng = SplitMix64(63);
                 for _ in 0..10 {
                     let (q, _, qdd) = random_state::<N>(&model, &mut rng, $stroke);
                     let (dq, dqd) = R::inverse_dynamics_derivatives(&q, &V::zeros(), &qdd, &a);
@@ -211,7 +210,7 @@ macro_rules! derivative_tests {
                 let model = <R as Dynamics<N, K>>::model(&p);
                 let a = <R as Dynamics<N, K>>::coefficients(&p);
                 let ad: SVector<Dual<1>, K> = a.map(Dual::constant);
-                let mut rng = Rng(64);
+                let mut rng = SplitMix64(64);
                 let (mut dual, mut identity, mut factored) = (0.0f64, 0.0f64, 0.0f64);
                 for _ in 0..20 {
                     let (q, qd, qdd0) = random_state::<N>(&model, &mut rng, $stroke);
@@ -272,7 +271,7 @@ dyngen_macros::dynamics! {
 }
 
 fn twisted_params() -> TwistedParams {
-    let mut rng = Rng(65);
+    let mut rng = SplitMix64(65);
     let values = random_params(&Twisted::PARAMETER_NAMES, &mut rng);
     TwistedParams::from_values(values.try_into().expect("length"))
 }
@@ -454,7 +453,7 @@ fn pinocchio_dh(arm: &str) -> serde_json::Value {
 /// The DH arms (derivatives: true) against Pinocchio models built from their DH tables
 /// by `tests/data/pinocchio_dh.py`: the Robotics Toolbox parameter sets
 /// (`rtb_params()`, states of the rtb fixtures) and the arms with sample parameters only
-/// (`sample_params()`, states written by `robots/examples/dh_fixtures.rs`).
+/// (`sample_params()`, states written by `tools/src/bin/dh_fixtures.rs`).
 macro_rules! pinocchio_dh_tests {
     ($($test:ident: $robot:ty, $params:expr, $arm:literal;)*) => {$(
         #[test]

@@ -6,7 +6,7 @@
 //! ∂τ/∂a = Y, ∂τ/∂q̈ = M, ∂q̈/∂τ = M⁻¹).
 
 use dyngen_tests::dual::Dual;
-use dyngen_tests::Rng;
+use dyngen_tests::SplitMix64;
 use nalgebra::{SMatrix, SVector};
 use robots::stanford::{rtb_params, Stanford};
 
@@ -15,16 +15,16 @@ const K: usize = Stanford::K;
 type V = SVector<f64, N>;
 
 /// A random state of the Stanford arm (the prismatic joint 3 inside its stroke).
-fn state(rng: &mut Rng) -> (V, V, V) {
+fn state(rng: &mut SplitMix64) -> (V, V, V) {
     let q = V::from_fn(|i, _| {
         if i == 2 {
-            rng.range(0.3, 1.2)
+            rng.uniform(0.3, 1.2)
         } else {
-            rng.range(-3.0, 3.0)
+            rng.uniform(-3.0, 3.0)
         }
     });
-    let qd = V::from_fn(|_, _| rng.range(-2.0, 2.0));
-    let qdd = V::from_fn(|_, _| rng.range(-2.0, 2.0));
+    let qd = V::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+    let qdd = V::from_fn(|_, _| rng.uniform(-2.0, 2.0));
     (q, qd, qdd)
 }
 
@@ -77,7 +77,7 @@ fn central<const R: usize, const C: usize>(
 fn mass_matrix_rate_from_dual_numbers_makes_mdot_minus_2c_skew() {
     let a = Stanford::coefficients(&rtb_params());
     let ad = constants::<1, K>(&a);
-    let mut rng = Rng(41);
+    let mut rng = SplitMix64(41);
     let (mut worst_fd, mut worst_skew) = (0.0f64, 0.0f64);
     for _ in 0..30 {
         let (q, qd, _) = state(&mut rng);
@@ -111,7 +111,7 @@ fn gravity_jacobian_from_dual_numbers() {
     let numeric_g = |x: &V| {
         V::from_column_slice(&dyngen::numeric::gravity(&model, x.as_slice()).expect("6 joints"))
     };
-    let mut rng = Rng(42);
+    let mut rng = SplitMix64(42);
     let (mut worst_sym, mut worst_fd, mut worst_u) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..30 {
         let (q, _, _) = state(&mut rng);
@@ -154,7 +154,7 @@ fn inverse_dynamics_derivatives_from_dual_numbers() {
     let a = Stanford::coefficients(&p);
     let ad = constants::<N, K>(&a);
     let model = Stanford::model(&p);
-    let mut rng = Rng(43);
+    let mut rng = SplitMix64(43);
     let mut worst_fd = 0.0f64;
     for _ in 0..20 {
         let (q, qd, qdd) = state(&mut rng);
@@ -219,7 +219,7 @@ fn derivative_in_the_coefficients_is_the_regressor() {
 fn regressor_from_duals() {
     let a = Stanford::coefficients(&rtb_params());
     let av = variables(&a);
-    let mut rng = Rng(44);
+    let mut rng = SplitMix64(44);
     let mut worst = 0.0f64;
     for _ in 0..10 {
         let (q, qd, qdd) = state(&mut rng);
@@ -243,7 +243,7 @@ fn regressor_from_duals() {
 fn forward_dynamics_derivative_in_torque_is_the_inverse_mass_matrix() {
     let a = Stanford::coefficients(&rtb_params());
     let ad = constants::<N, K>(&a);
-    let mut rng = Rng(45);
+    let mut rng = SplitMix64(45);
     for _ in 0..20 {
         let (q, qd, qdd) = state(&mut rng);
         let tau = Stanford::inverse_dynamics(&q, &qd, &qdd, &a);

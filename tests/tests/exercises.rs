@@ -7,29 +7,29 @@ use dyngen_tests::*;
 use nalgebra::{Matrix2, Vector2};
 use robots::{Planar2R, Planar2RParams};
 
-fn random_params(rng: &mut Rng) -> Planar2RParams {
-    let l1 = rng.range(0.1, 1.0);
-    let l2 = rng.range(0.1, 1.0);
+fn random_params(rng: &mut SplitMix64) -> Planar2RParams {
+    let l1 = rng.uniform(0.1, 1.0);
+    let l2 = rng.uniform(0.1, 1.0);
     Planar2RParams {
         l1,
         l2,
-        d1: rng.range(0.0, l1),
-        d2: rng.range(-l2, l2),
-        m1: rng.range(0.1, 5.0),
-        m2: rng.range(0.1, 5.0),
-        Ixx1: rng.range(0.0, 0.1),
-        Iyy1: rng.range(0.0, 0.1),
-        Izz1: rng.range(0.001, 0.1),
-        Ixx2: rng.range(0.0, 0.1),
-        Iyy2: rng.range(0.0, 0.1),
-        Izz2: rng.range(0.001, 0.1),
+        d1: rng.uniform(0.0, l1),
+        d2: rng.uniform(-l2, l2),
+        m1: rng.uniform(0.1, 5.0),
+        m2: rng.uniform(0.1, 5.0),
+        Ixx1: rng.uniform(0.0, 0.1),
+        Iyy1: rng.uniform(0.0, 0.1),
+        Izz1: rng.uniform(0.001, 0.1),
+        Ixx2: rng.uniform(0.0, 0.1),
+        Iyy2: rng.uniform(0.0, 0.1),
+        Izz2: rng.uniform(0.001, 0.1),
         g0: 9.81,
     }
 }
 
 #[test]
 fn a2_vanishes_when_a_factor_of_m2_l1_d2_does() {
-    let mut rng = Rng(31);
+    let mut rng = SplitMix64(31);
     for which in 0..3 {
         let mut p = random_params(&mut rng);
         match which {
@@ -42,8 +42,8 @@ fn a2_vanishes_when_a_factor_of_m2_l1_d2_does() {
         // Then M is constant and c = C q̇ vanishes identically.
         let m0 = Planar2R::mass_matrix(&Vector2::zeros(), &a);
         for _ in 0..50 {
-            let q = Vector2::new(rng.range(-3.2, 3.2), rng.range(-3.2, 3.2));
-            let qd = Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+            let q = Vector2::new(rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+            let qd = Vector2::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
             assert_eq!((Planar2R::mass_matrix(&q, &a) - m0).amax(), 0.0);
             assert_eq!(Planar2R::coriolis_vector(&q, &qd, &a).amax(), 0.0);
         }
@@ -58,7 +58,7 @@ fn a2_vanishes_when_a_factor_of_m2_l1_d2_does() {
 
 #[test]
 fn a2_and_a3_vanish_only_without_inertia_about_joint_2() {
-    let mut rng = Rng(32);
+    let mut rng = SplitMix64(32);
     let mut p = random_params(&mut rng);
     p.d2 = 0.0;
     p.Izz2 = 0.0;
@@ -77,7 +77,7 @@ fn a2_and_a3_vanish_only_without_inertia_about_joint_2() {
 
 #[test]
 fn m_is_positive_definite_by_the_coefficient_bounds() {
-    let mut rng = Rng(33);
+    let mut rng = SplitMix64(33);
     for _ in 0..50 {
         let p = random_params(&mut rng);
         let a = Planar2R::coefficients(&p);
@@ -90,7 +90,7 @@ fn m_is_positive_definite_by_the_coefficient_bounds() {
         assert!((a[2] * (a[0] - a[2]) - a[1] * a[1] - det).abs() <= 1e-12 * a[0] * a[0]);
         assert!(m11 > 0.0 && det > 0.0 && a[2] > 0.0);
         for _ in 0..20 {
-            let q = Vector2::new(rng.range(-3.2, 3.2), rng.range(-3.2, 3.2));
+            let q = Vector2::new(rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
             let m = Planar2R::mass_matrix(&q, &a);
             assert!(m[(0, 0)] >= m11 * (1.0 - 1e-12));
             assert!(m.determinant() >= det * (1.0 - 1e-9));
@@ -101,21 +101,21 @@ fn m_is_positive_definite_by_the_coefficient_bounds() {
 
 #[test]
 fn two_factorizations_of_c_only_christoffel_is_skew() {
-    let mut rng = Rng(34);
+    let mut rng = SplitMix64(34);
     let p = random_params(&mut rng);
     let a = Planar2R::coefficients(&p);
     let mut worst_other_skew = 0.0f64;
     for _ in 0..100 {
-        let q = Vector2::new(rng.range(-3.2, 3.2), rng.range(-3.2, 3.2));
-        let qd = Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        let q = Vector2::new(rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+        let qd = Vector2::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
         let h = a[1] * q[1].sin();
         let s_c = Matrix2::new(-h * qd[1], -h * (qd[0] + qd[1]), h * qd[0], 0.0);
         let s_o = Matrix2::new(-2.0 * h * qd[1], -h * qd[1], h * qd[0], 0.0);
         let c = Planar2R::coriolis_vector(&q, &qd, &a);
-        assert!(rel_err((s_c * qd).as_slice(), c.as_slice(), 1e-12) < 1e-12);
-        assert!(rel_err((s_o * qd).as_slice(), c.as_slice(), 1e-12) < 1e-12);
+        assert!(relative_error((s_c * qd).as_slice(), c.as_slice(), 1e-12) < 1e-12);
+        assert!(relative_error((s_o * qd).as_slice(), c.as_slice(), 1e-12) < 1e-12);
         let cm = Planar2R::coriolis_matrix(&q, &qd, &a);
-        assert!(rel_err(s_c.as_slice(), cm.as_slice(), 1e-12) < 1e-12);
+        assert!(relative_error(s_c.as_slice(), cm.as_slice(), 1e-12) < 1e-12);
         // Ṁ by central difference along q̇.
         let e = 1e-6;
         let md = (Planar2R::mass_matrix(&(q + qd * e), &a)

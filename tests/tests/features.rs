@@ -40,7 +40,7 @@ dynamics! {
 }
 
 fn random(names: &[&str], seed: u64) -> Vec<f64> {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut v = random_params(names, &mut rng);
     // Friction, rotor and gyration parameters: positive and of sensible size.
     for (x, name) in v.iter_mut().zip(names) {
@@ -49,13 +49,13 @@ fn random(names: &[&str], seed: u64) -> Vec<f64> {
             || name.starts_with("jm")
             || name.starts_with("jr")
         {
-            *x = rng.range(0.05, 0.5);
+            *x = rng.uniform(0.05, 0.5);
         }
         if name.starts_with("gr") {
-            *x = rng.range(2.0, 10.0);
+            *x = rng.uniform(2.0, 10.0);
         }
         if name.starts_with('k') {
-            *x = rng.range(0.05, 0.2);
+            *x = rng.uniform(0.05, 0.2);
         }
     }
     v
@@ -278,9 +278,9 @@ fn tool_offset_reaches_the_model_and_the_pose() {
             Transform::RotZ(std::f64::consts::FRAC_PI_2)
         ])
     );
-    let mut rng = Rng(4);
+    let mut rng = SplitMix64(4);
     for _ in 0..10 {
-        let q = [rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)];
+        let q = [rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)];
         let t = dyngen::numeric::tool_pose(&model, &q).expect("2 joints");
         let tool = model.tool;
         model.tool = compose(&[]);
@@ -347,12 +347,12 @@ fn symbolic_twist_one_joint_and_no_revolute_joint() {
         // The expanded form of C q̇ + g (Newton–Euler does not apply here).
         let a = SymbolicTwist::coefficients(&p);
         let model = SymbolicTwist::model(&p);
-        let mut rng = Rng(seed);
+        let mut rng = SplitMix64(seed);
         for _ in 0..20 {
             let (q, qd, _) = random_state::<3>(&model, &mut rng, (0.1, 0.8));
             let h = SymbolicTwist::nonlinear_effects(&q, &qd, &a);
             let two = SymbolicTwist::coriolis_vector(&q, &qd, &a) + SymbolicTwist::gravity(&q, &a);
-            assert!(rel_err(h.as_slice(), two.as_slice(), 1e-300) < 1e-12);
+            assert!(relative_error(h.as_slice(), two.as_slice(), 1e-300) < 1e-12);
         }
         let p = PendulumParams::from_values(
             random(&Pendulum::PARAMETER_NAMES, seed)

@@ -225,11 +225,11 @@ fn planar2r_reads_as_the_textbook() {
 
 #[test]
 fn planar2r_printed_equals_textbook_closed_forms() {
-    let mut rng = Rng(2024);
+    let mut rng = SplitMix64(2024);
     for _ in 0..200 {
-        let a: Vec<f64> = (0..5).map(|_| rng.range(-2.0, 2.0)).collect();
-        let q = [rng.range(-3.2, 3.2), rng.range(-3.2, 3.2)];
-        let qd = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+        let a: Vec<f64> = (0..5).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let q = [rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2)];
+        let qd = [rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)];
         let (c1, c2, s2, c12) = (q[0].cos(), q[1].cos(), q[1].sin(), (q[0] + q[1]).cos());
         // docs/derivation.md: M₁₁ = a₁ + 2a₂ cos q₂, M₁₂ = a₃ + a₂ cos q₂, M₂₂ = a₃,
         // c₁ = −a₂ sin q₂ (q̇₂² + 2 q̇₁ q̇₂), c₂ = a₂ sin q₂ q̇₁²,
@@ -257,9 +257,9 @@ fn planar2r_printed_equals_textbook_closed_forms() {
             .iter()
             .map(|t| eval(t, &q, &qd, &a))
             .collect();
-        assert!(rel_err(&pm, &m, 1e-300) < 1e-14, "{pm:?} {m:?}");
-        assert!(rel_err(&pc, &c, 1e-300) < 1e-14, "{pc:?} {c:?}");
-        assert!(rel_err(&pg, &g, 1e-300) < 1e-14, "{pg:?} {g:?}");
+        assert!(relative_error(&pm, &m, 1e-300) < 1e-14, "{pm:?} {m:?}");
+        assert!(relative_error(&pc, &c, 1e-300) < 1e-14, "{pc:?} {c:?}");
+        assert!(relative_error(&pg, &g, 1e-300) < 1e-14, "{pg:?} {g:?}");
     }
 }
 
@@ -281,27 +281,35 @@ fn entries_agree<R: Dynamics<N, K>, const N: usize, const K: usize>(
     );
     let row_major =
         |m: SMatrix<f64, N, N>| -> Vec<f64> { (0..N * N).map(|x| m[(x / N, x % N)]).collect() };
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut worst = 0.0f64;
     for _ in 0..50 {
-        let q = SVector::<f64, N>::from_fn(|_, _| rng.range(-3.0, 3.0));
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let a = SVector::<f64, K>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let q = SVector::<f64, N>::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+        let qd = SVector::<f64, N>::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+        let a = SVector::<f64, K>::from_fn(|_, _| rng.uniform(-1.0, 1.0));
         let var = state(q.as_slice(), qd.as_slice(), a.as_slice());
         let ev = |ts: &[&str]| -> Vec<f64> { ts.iter().map(|t| eval(t, &var)).collect() };
         worst = worst
-            .max(rel_err(&ev(mf), &row_major(R::mass_matrix(&q, &a)), 1e-300))
-            .max(rel_err(
+            .max(relative_error(
+                &ev(mf),
+                &row_major(R::mass_matrix(&q, &a)),
+                1e-300,
+            ))
+            .max(relative_error(
                 &ev(cmf),
                 &row_major(R::coriolis_matrix(&q, &qd, &a)),
                 1e-300,
             ))
-            .max(rel_err(
+            .max(relative_error(
                 &ev(cf),
                 R::coriolis_vector(&q, &qd, &a).as_slice(),
                 1e-300,
             ))
-            .max(rel_err(&ev(gf), R::gravity(&q, &a).as_slice(), 1e-300));
+            .max(relative_error(
+                &ev(gf),
+                R::gravity(&q, &a).as_slice(),
+                1e-300,
+            ));
     }
     worst
 }
@@ -376,11 +384,11 @@ fn absorbed_offsets_print_in_the_angles() {
 fn planar2r_printed_coriolis_matrix_is_the_textbook() {
     // The 2R arm's C as in docs/derivation.md: C11 = −a2 s2 q̇2, C12 = −a2 s2 (q̇1 + q̇2),
     // C21 = a2 s2 q̇1, C22 = 0 (checked as values: the text's form is the printer's).
-    let mut rng = Rng(9);
+    let mut rng = SplitMix64(9);
     for _ in 0..20 {
-        let q = [rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)];
-        let qd = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
-        let a: Vec<f64> = (0..5).map(|_| rng.range(-1.0, 1.0)).collect();
+        let q = [rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)];
+        let qd = [rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)];
+        let a: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
         let s2 = q[1].sin();
         let want = [
             -a[1] * s2 * qd[1],
@@ -392,7 +400,10 @@ fn planar2r_printed_coriolis_matrix_is_the_textbook() {
             .iter()
             .map(|t| eval(t, &q, &qd, &a))
             .collect();
-        assert!(rel_err(&got, &want, 1e-300) < 1e-14, "{got:?} {want:?}");
+        assert!(
+            relative_error(&got, &want, 1e-300) < 1e-14,
+            "{got:?} {want:?}"
+        );
     }
 }
 
@@ -405,7 +416,7 @@ fn coefficients_agree<const NP: usize, const K: usize>(
     coefficients: impl Fn([f64; NP]) -> SVector<f64, K>,
     seed: u64,
 ) -> (f64, f64) {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut worst = (0.0f64, 0.0f64);
     for _ in 0..20 {
         let values = random_params(names, &mut rng);
@@ -416,8 +427,8 @@ fn coefficients_agree<const NP: usize, const K: usize>(
             .map(|t| Eval::run(t, &var).unwrap_or_else(|e| panic!("{e}: `{t}`")))
             .collect();
         let tex: Vec<f64> = latex.iter().map(|t| Tex::run(t, &var)).collect();
-        worst.0 = worst.0.max(rel_err(&text, a.as_slice(), 1e-300));
-        worst.1 = worst.1.max(rel_err(&tex, a.as_slice(), 1e-300));
+        worst.0 = worst.0.max(relative_error(&text, a.as_slice(), 1e-300));
+        worst.1 = worst.1.max(relative_error(&tex, a.as_slice(), 1e-300));
     }
     worst
 }

@@ -4,7 +4,7 @@
 //! box (they are not trivially wide).
 
 use dyngen_tests::interval::Interval;
-use dyngen_tests::Rng;
+use dyngen_tests::SplitMix64;
 use nalgebra::{SMatrix, SVector};
 use robots::stanford::{rtb_params, Stanford};
 
@@ -12,16 +12,16 @@ const N: usize = 6;
 type V = SVector<f64, N>;
 type I = Interval;
 
-fn centre(rng: &mut Rng) -> (V, V, V) {
+fn centre(rng: &mut SplitMix64) -> (V, V, V) {
     let q = V::from_fn(|i, _| {
         if i == 2 {
-            rng.range(0.3, 1.2)
+            rng.uniform(0.3, 1.2)
         } else {
-            rng.range(-3.0, 3.0)
+            rng.uniform(-3.0, 3.0)
         }
     });
-    let qd = V::from_fn(|_, _| rng.range(-2.0, 2.0));
-    let qdd = V::from_fn(|_, _| rng.range(-2.0, 2.0));
+    let qd = V::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+    let qdd = V::from_fn(|_, _| rng.uniform(-2.0, 2.0));
     (q, qd, qdd)
 }
 
@@ -47,7 +47,7 @@ fn widest<const R: usize, const C: usize>(e: &SMatrix<I, R, C>) -> f64 {
 fn interval_dynamics_enclose_the_values_over_a_box() {
     let a = Stanford::coefficients(&rtb_params());
     let ai = a.map(I::point);
-    let mut rng = Rng(51);
+    let mut rng = SplitMix64(51);
     for _ in 0..10 {
         let (q0, qd, qdd) = centre(&mut rng);
         for r in [1e-6, 1e-3, 0.05] {
@@ -63,7 +63,7 @@ fn interval_dynamics_enclose_the_values_over_a_box() {
                     if s < 64 {
                         q0[i] + if (s >> i) & 1 == 1 { r } else { -r }
                     } else {
-                        q0[i] + rng.range(-r, r)
+                        q0[i] + rng.uniform(-r, r)
                     }
                 });
                 let checks = [
@@ -88,7 +88,7 @@ fn interval_dynamics_enclose_the_values_over_a_box() {
 fn interval_enclosures_shrink_with_the_box() {
     let a = Stanford::coefficients(&rtb_params());
     let ai = a.map(I::point);
-    let mut rng = Rng(52);
+    let mut rng = SplitMix64(52);
     for _ in 0..10 {
         let (q0, qd, qdd) = centre(&mut rng);
         let (qdi, qddi) = (qd.map(I::point), qdd.map(I::point));

@@ -63,10 +63,10 @@ fn coefficients_are_the_textbook_groups() {
 fn closed_forms_of_the_textbook() {
     let p = robots::planar2r::sample_params();
     let a = Planar2R::coefficients(&p);
-    let mut rng = Rng(7);
+    let mut rng = SplitMix64(7);
     for _ in 0..100 {
-        let q = nalgebra::Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
-        let qd = nalgebra::Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        let q = nalgebra::Vector2::new(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
+        let qd = nalgebra::Vector2::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
         let (c2, s2) = (q[1].cos(), q[1].sin());
         let m = Planar2R::mass_matrix(&q, &a);
         let want = [
@@ -75,17 +75,17 @@ fn closed_forms_of_the_textbook() {
             a[2] + a[1] * c2,
             a[2],
         ];
-        assert!(rel_err(m.as_slice(), &want, 1e-300) < 1e-14);
+        assert!(relative_error(m.as_slice(), &want, 1e-300) < 1e-14);
         let c = Planar2R::coriolis_vector(&q, &qd, &a);
         let want = [
             -a[1] * s2 * (qd[1] * qd[1] + 2.0 * qd[0] * qd[1]),
             a[1] * s2 * qd[0] * qd[0],
         ];
-        assert!(rel_err(c.as_slice(), &want, 1e-300) < 1e-13);
+        assert!(relative_error(c.as_slice(), &want, 1e-300) < 1e-13);
         let g = Planar2R::gravity(&q, &a);
         let c12 = (q[0] + q[1]).cos();
         let want = [a[3] * q[0].cos() + a[4] * c12, a[4] * c12];
-        assert!(rel_err(g.as_slice(), &want, 1e-300) < 1e-13);
+        assert!(relative_error(g.as_slice(), &want, 1e-300) < 1e-13);
     }
 }
 
@@ -97,7 +97,7 @@ fn against_the_numeric_reference() {
         w.mass <= 1e-10 && w.gravity <= 1e-10 && w.coriolis <= 1e-10 && w.tau <= 1e-10,
         "{w:?}"
     );
-    let mut rng = Rng(99);
+    let mut rng = SplitMix64(99);
     for seed in 0..10 {
         let p = Planar2RParams::from_values(
             random_params(&Planar2R::PARAMETER_NAMES, &mut rng)

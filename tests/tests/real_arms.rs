@@ -7,7 +7,7 @@
 
 use dyngen::{numeric, Derivatives};
 use dyngen_macros::dynamics;
-use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, rel_err};
+use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, relative_error};
 use nalgebra::{DMatrix, SMatrix};
 
 dynamics! {
@@ -40,7 +40,7 @@ fn against_pinocchio<R: Derivatives<N, K>, const N: usize, const K: usize>(
     let a = R::coefficients(params);
     let model = R::model(params);
     let mut w = Worst::default();
-    let rel = |x: &[f64], y: &[f64]| rel_err(x, y, 0.0);
+    let rel = |x: &[f64], y: &[f64]| relative_error(x, y, 0.0);
     let dm = |m: DMatrix<f64>| SMatrix::<f64, N, N>::from_column_slice(m.as_slice());
     for s in data["states"].as_array().expect("states") {
         let (q, qd, qdd) = (

@@ -30,7 +30,7 @@ macro_rules! robot_tests {
                     against_numeric::<R, N, K>(&p, 100, 21, $stroke),
                     stringify!($module),
                 );
-                let mut rng = Rng(77);
+                let mut rng = SplitMix64(77);
                 for seed in 0..5 {
                     let values = random_params(&<$robot>::PARAMETER_NAMES, &mut rng);
                     let p = <<R as Dynamics<N, K>>::Params>::from_values(
@@ -50,7 +50,7 @@ macro_rules! robot_tests {
                 let p = $params;
                 let model = R::model(&p);
                 let a = R::coefficients(&p);
-                let mut rng = Rng(55);
+                let mut rng = SplitMix64(55);
                 let mut worst = (0.0f64, 0.0f64);
                 for _ in 0..100 {
                     let (q, qd, _) = random_state::<N>(&model, &mut rng, $stroke);
@@ -60,8 +60,8 @@ macro_rules! robot_tests {
                     let g = dyngen::numeric::gravity(&model, q.as_slice()).expect("lengths");
                     let want: Vec<f64> = c.iter().zip(&g).map(|(c, g)| c + g).collect();
                     let two = R::coriolis_vector(&q, &qd, &a) + R::gravity(&q, &a);
-                    worst.0 = worst.0.max(rel_err(h.as_slice(), &want, 1e-300));
-                    worst.1 = worst.1.max(rel_err(h.as_slice(), two.as_slice(), 1e-300));
+                    worst.0 = worst.0.max(relative_error(h.as_slice(), &want, 1e-300));
+                    worst.1 = worst.1.max(relative_error(h.as_slice(), two.as_slice(), 1e-300));
                 }
                 assert!(worst.0 < 1e-10 && worst.1 < 1e-12, "{worst:?}");
             }
@@ -168,7 +168,7 @@ macro_rules! robot_tests {
                 let p = $params;
                 let model = R::model(&p);
                 let a = R::coefficients(&p);
-                let mut rng = Rng(91);
+                let mut rng = SplitMix64(91);
                 let (mut worst, mut differ) = (0.0f64, 0usize);
                 for _ in 0..50 {
                     let (q, qd, qdd) = random_state::<N>(&model, &mut rng, $stroke);
@@ -176,7 +176,7 @@ macro_rules! robot_tests {
                     for ((name, x), y) in NAMES.iter().zip(&x).zip(&y) {
                         let bits = x.iter().zip(y).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
                         if R::CPU_DISPATCHED.contains(name) {
-                            worst = worst.max(rel_err(x, y, 1e-300));
+                            worst = worst.max(relative_error(x, y, 1e-300));
                             differ += bits;
                         } else {
                             assert_eq!(bits, 0, "{name} has no copy, yet its bits differ");
@@ -214,7 +214,7 @@ macro_rules! robot_tests {
             #[test]
             fn energy_balance_along_a_trajectory() {
                 let model = R::model(&$params);
-                let mut rng = Rng(31);
+                let mut rng = SplitMix64(31);
                 let (q0, _, _) = random_state::<N>(&model, &mut rng, $stroke);
                 let a = R::coefficients(&$params);
                 let m = R::mass_matrix(&q0, &a);

@@ -59,7 +59,7 @@ fn non_finite<R: Dynamics<N, K>, const N: usize, const K: usize>(
 ) -> NonFinite {
     let model = R::model(params);
     let a = R::coefficients(params);
-    let mut rng = Rng(3);
+    let mut rng = SplitMix64(3);
     let (q, qd, qdd) = random_state::<N>(&model, &mut rng, stroke);
     let base = outputs::<R, N, K>(&q, &qd, &qdd, &a);
     assert!(
@@ -158,7 +158,7 @@ fn large_values<R: Dynamics<N, K>, const N: usize, const K: usize>(
 ) -> Agreement {
     let model: Model = R::model(params);
     let a = R::coefficients(params);
-    let mut rng = Rng(1234);
+    let mut rng = SplitMix64(1234);
     let extreme = |i: usize| match model.links[i].kind {
         JointKind::Revolute => angle,
         JointKind::Prismatic => stroke,
@@ -168,25 +168,27 @@ fn large_values<R: Dynamics<N, K>, const N: usize, const K: usize>(
         let q = SVector::<f64, N>::from_fn(|i, _| match s {
             0 => extreme(i),
             1 => -extreme(i),
-            _ => rng.range(-extreme(i), extreme(i)),
+            _ => rng.uniform(-extreme(i), extreme(i)),
         });
-        let qd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
-        let qdd = SVector::<f64, N>::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let qd = SVector::<f64, N>::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+        let qdd = SVector::<f64, N>::from_fn(|_, _| rng.uniform(-2.0, 2.0));
         let m = R::mass_matrix(&q, &a);
         let m_ref = dyngen::numeric::mass_matrix(&model, q.as_slice()).expect("lengths");
-        w.mass = w.mass.max(rel_err(m.as_slice(), m_ref.as_slice(), 1e-300));
+        w.mass = w
+            .mass
+            .max(relative_error(m.as_slice(), m_ref.as_slice(), 1e-300));
         let g = R::gravity(&q, &a);
         let g_ref = dyngen::numeric::gravity(&model, q.as_slice()).expect("lengths");
-        w.gravity = w.gravity.max(rel_err(g.as_slice(), &g_ref, 1e-300));
+        w.gravity = w.gravity.max(relative_error(g.as_slice(), &g_ref, 1e-300));
         let c = R::coriolis_vector(&q, &qd, &a);
         let c_ref =
             dyngen::numeric::coriolis_vector(&model, q.as_slice(), qd.as_slice()).expect("lengths");
-        w.coriolis = w.coriolis.max(rel_err(c.as_slice(), &c_ref, 1e-300));
+        w.coriolis = w.coriolis.max(relative_error(c.as_slice(), &c_ref, 1e-300));
         let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
         let tau_ref =
             dyngen::numeric::inverse_dynamics(&model, q.as_slice(), qd.as_slice(), qdd.as_slice())
                 .expect("lengths");
-        w.tau = w.tau.max(rel_err(tau.as_slice(), &tau_ref, 1e-300));
+        w.tau = w.tau.max(relative_error(tau.as_slice(), &tau_ref, 1e-300));
     }
     w
 }
@@ -244,7 +246,7 @@ macro_rules! robustness {
                 let p0 =
                     <R as Dynamics<N, K>>::Params::from_values(values.try_into().expect("length"));
                 let a = R::coefficients(&p0);
-                let mut rng = Rng(8);
+                let mut rng = SplitMix64(8);
                 let model = R::model(&p0);
                 let (q, qd, _) = random_state::<N>(&model, &mut rng, $stroke);
                 let tau = SVector::<f64, N>::from_element(1.0);
@@ -286,7 +288,7 @@ robustness!(
     planar2r,
     robots::Planar2R,
     {
-        let mut rng = Rng(5);
+        let mut rng = SplitMix64(5);
         let v = random_params(&robots::Planar2R::PARAMETER_NAMES, &mut rng);
         robots::Planar2RParams::from_values(v.try_into().expect("length"))
     },

@@ -14,7 +14,7 @@ use generated::{Planar2R, Planar2RParams};
 
 #[test]
 fn the_committed_standalone_file_agrees() {
-    let mut rng = Rng(77);
+    let mut rng = SplitMix64(77);
     let values = random_params(&Planar2R::PARAMETER_NAMES, &mut rng);
     let p = Planar2RParams::from_values(values.clone().try_into().expect("length"));
     let pm = robots::Planar2RParams::from_values(values.try_into().expect("length"));
@@ -31,9 +31,9 @@ fn the_committed_standalone_file_agrees() {
         let (q, qd, qdd) = random_state::<2>(&model, &mut rng, (0.0, 0.0));
         let t = Planar2R::inverse_dynamics(&q, &qd, &qdd, &a);
         let t_macro = robots::Planar2R::inverse_dynamics(&q, &qd, &qdd, &a);
-        assert!(rel_err(t.as_slice(), t_macro.as_slice(), 1e-300) < 1e-14);
+        assert!(relative_error(t.as_slice(), t_macro.as_slice(), 1e-300) < 1e-14);
         let y = Planar2R::regressor(&q, &qd, &qdd) * a;
-        assert!(rel_err(y.as_slice(), t_macro.as_slice(), 1e-300) < 1e-12);
+        assert!(relative_error(y.as_slice(), t_macro.as_slice(), 1e-300) < 1e-12);
     }
     assert_eq!(Planar2R::GRAVITY_FORMULAS[0], "a4*cos(q1) + a5*cos(q1+q2)");
 }

@@ -18,7 +18,7 @@ fn against_the_numeric_reference() {
 
 #[test]
 fn against_the_numeric_reference_random_parameters() {
-    let mut rng = Rng(2024);
+    let mut rng = SplitMix64(2024);
     for seed in 0..10 {
         let p = StanfordParams::from_values(
             random_params(&Stanford::PARAMETER_NAMES, &mut rng)

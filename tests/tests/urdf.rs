@@ -6,7 +6,7 @@
 
 use dyngen::{numeric, Convention, Dynamics};
 use dyngen_macros::dynamics;
-use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture};
+use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, relative_error};
 use nalgebra::{SMatrix, SVector};
 
 dynamics! {
@@ -32,11 +32,13 @@ dynamics! {
 
 const TOL: f64 = 1e-12;
 
-/// The largest entry-wise difference relative to max(1, |reference|).
+/// The largest difference of an entry relative to max(1, |its reference|): the
+/// relative error with floor 1 of each entry alone, so that a small entry is held to
+/// its own size and not to the matrix's largest.
 fn rel<const R: usize, const C: usize>(x: &SMatrix<f64, R, C>, y: &SMatrix<f64, R, C>) -> f64 {
     x.iter()
         .zip(y.iter())
-        .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+        .map(|(a, b)| relative_error(&[*a], &[*b], 1.0))
         .fold(0.0, f64::max)
 }
 
