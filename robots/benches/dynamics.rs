@@ -22,7 +22,7 @@
 //! 0.5 ms); then 101 batches (quick: 21), each timed with `Instant` around its loop;
 //! reported are the median and the minimum over batches of (batch time / calls).
 //! Every call reads its state from a ring of 64 pre-generated random states
-//! (SplitMix64, fixed seed; the same states `examples/pinocchio_states.rs` writes
+//! (SplitMix64, fixed seed; the same states `tools/src/bin/pinocchio_states.rs` writes
 //! for the Stanford arm and for PandaUrdf) through `std::hint::black_box`, the coefficient vector a and
 //! the parameters go through `black_box` on every call too, and every output escapes
 //! through `black_box(&output)` where the call wrote it (as the Pinocchio program's
@@ -36,9 +36,17 @@
 //!
 //! Adding a robot is one line in `main`.
 
-use dual::Dual;
 use dyngen::nalgebra::{SMatrix, SVector};
 use dyngen::{Derivatives, Dynamics, JointKind};
+// The constant-angle arms of `tests/tests/constant_angles.rs` (angles that are not
+// multiples of 90°), and the tests' dual numbers, for the derivative functions'
+// baseline: the generated generic τ evaluated on them, one direction per call.
+use dyngen_tests::constant_angle_arms::{
+    Mod4, Mod4Params, Odd5, Odd5Inertia, Odd5InertiaParams, Odd5Params, Odd5Right, Odd5RightParams,
+    Seven, SevenParams,
+};
+use dyngen_tests::dual::Dual;
+use dyngen_tests::{relative_error, SplitMix64, BENCHMARK_SEED};
 use robots::planar2r::{self, Planar2R};
 use robots::{
     anthropomorphic, curved_wrist, cylindrical, panda, puma560, scara, stanford, ur5,
@@ -48,27 +56,8 @@ use robots::{
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-// The tests' dual numbers (`dyngen_tests::dual`), for the derivative functions'
-// baseline: the generated generic τ evaluated on them, one direction per call.
-// Included by path: `dyngen-tests` depends on this crate, so it cannot be a dependency.
-#[path = "../../tests/src/dual.rs"]
-#[allow(dead_code)]
-mod dual;
-
 /// Number of pre-generated states each function cycles through (a power of two).
 const RING: usize = 64;
-
-// The arms with constant angles that are not multiples of 90° of
-// `tests/tests/constant_angles.rs` (`robots` cannot depend on the tests' crate).
-#[path = "../../tests/src/constant_angle_arms.rs"]
-mod constant_angle_arms;
-#[path = "support/states.rs"]
-mod states;
-use constant_angle_arms::{
-    Mod4, Mod4Params, Odd5, Odd5Inertia, Odd5InertiaParams, Odd5Params, Odd5Right, Odd5RightParams,
-    Seven, SevenParams,
-};
-use states::{Rng, SEED};
 
 /// Illustrative inertial values by parameter name, for the arms above whose inertia is
 /// symbolic: 1.5 kg links, centres of mass a few cm off the joint, inertia tensors
@@ -360,23 +349,14 @@ struct State<const N: usize> {
     qdd: SVector<f64, N>,
 }
 
-/// The ring: [`Rng::state`] `RING` times from [`SEED`] (`examples/pinocchio_states.rs`
-/// draws the same states).
+/// The ring: [`SplitMix64::state`] `RING` times from [`BENCHMARK_SEED`]
+/// (`tools/src/bin/pinocchio_states.rs` draws the same states).
 fn ring<const N: usize>(kinds: &[JointKind], stroke: (f64, f64)) -> [State<N>; RING] {
-    let mut rng = Rng(SEED);
+    let mut rng = SplitMix64(BENCHMARK_SEED);
     std::array::from_fn(|_| {
         let [q, qd, qdd] = rng.state::<N>(kinds, stroke);
         State { q, qd, qdd }
     })
-}
-
-/// max |a − b| / max |b|.
-fn rel_err(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
 }
 
 // ---------------------------------------------------------------------------------
@@ -454,7 +434,7 @@ impl Bench {
         let worst = |f: &dyn Fn(&State<N>) -> (Vec<f64>, Vec<f64>)| {
             ring.iter().fold(0.0f64, |m, s| {
                 let (gen, num) = f(s);
-                m.max(rel_err(&gen, &num))
+                m.max(relative_error(&gen, &num, 1e-300))
             })
         };
         let num = |r: Result<Vec<f64>, dyngen::numeric::NumericError>| r.expect("lengths");
@@ -655,7 +635,7 @@ impl Bench {
         let worst = |f: &dyn Fn(&State<N>) -> (Vec<f64>, Vec<f64>), ring: &[State<N>; RING]| {
             ring.iter().fold(0.0f64, |m, s| {
                 let (gen, reference) = f(s);
-                m.max(rel_err(&gen, &reference))
+                m.max(relative_error(&gen, &reference, 1e-300))
             })
         };
         let flat = |ms: &[&SMatrix<f64, N, N>]| -> Vec<f64> {

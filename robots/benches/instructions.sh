@@ -8,11 +8,11 @@ cd "$(dirname "$0")/../.."
 # 3.19 has no AVX-512, so not target-cpu=native on such a CPU).
 if [[ -n "${DYNGEN_INSTR_RUSTFLAGS:-}" ]]; then
     host="$(rustc -vV | sed -n 's/^host: //p')"
-    RUSTFLAGS="$DYNGEN_INSTR_RUSTFLAGS" cargo build --release -q --target "$host" -p robots --example instructions
-    bin="target/$host/release/examples/instructions"
+    RUSTFLAGS="$DYNGEN_INSTR_RUSTFLAGS" cargo build --release -q --target "$host" -p dyngen-tools --bin instructions
+    bin="target/$host/release/instructions"
 else
-    cargo build --release -q -p robots --example instructions
-    bin=target/release/examples/instructions
+    cargo build --release -q -p dyngen-tools --bin instructions
+    bin=target/release/instructions
 fi
 calls=100000
 total() {

@@ -12,7 +12,7 @@ the same bytes.
 Inputs (schema rtb-dh-oracle/1, README.md here; each input's sha256 is written into
 its output): the Robotics Toolbox fixtures stanford_rtb.json, puma560.json,
 ur5_rtb.json and panda_rtb.json, and the <arm>_dyngen_dh.json files of the arms that
-have sample parameters only, written by `cargo run -p robots --example dh_fixtures`
+have sample parameters only, written by `cargo run -p dyngen-tools --bin dh_fixtures`
 (their tau, M, g and Cqd are dyngen's, so the checks below also compare dyngen's
 dynamics of those arms with Pinocchio's).
 
@@ -267,6 +267,6 @@ if __name__ == "__main__":
             continue
         if not os.path.exists(os.path.join(HERE, arm[1])):
             sys.exit(f"{arm[1]} is missing (the sample-parameter inputs are written by "
-                     "`cargo run -p robots --example dh_fixtures`)")
+                     "`cargo run -p dyngen-tools --bin dh_fixtures`)")
         fixture(*arm)
     sys.exit(0)

@@ -15,7 +15,7 @@
 //
 // Then it reads the states and dyngen's generated tau, M, g, C(q, qd) qd and
 // derivatives (dtau/dq, dtau/dqd; dqdd/dq, dqdd/dqd, Minv at (q, qd, tau); dg/dq)
-// written by `cargo run -p robots --example pinocchio_states -- --robot ROBOT`
+// written by `cargo run -p dyngen-tools --bin pinocchio_states -- --robot ROBOT`
 // (N joints, N from the CSV header, which must match the model), checks that
 // Pinocchio agrees to 1e-9 (relative to the largest entry) on every state, and only
 // then times

@@ -147,7 +147,7 @@ for R in "${ROBOTS[@]}"; do
     # 3. dyngen's states and generated values.
     say "dyngen ($R): states and generated tau, M, g, C qd and their derivatives"
     cd "$ROOT"
-    cargo run --release -q -p robots --example pinocchio_states -- --robot "$R" "$WORK/states-$R.csv"
+    cargo run --release -q -p dyngen-tools --bin pinocchio_states -- --robot "$R" "$WORK/states-$R.csv"
 
     # 4. Pinocchio: check against dyngen, then time (the generated libraries land in
     #    $WORK, named cg_<function>_eval_<model name>: stanford, panda).

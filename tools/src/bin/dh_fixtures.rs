@@ -4,8 +4,8 @@
 //! `tests/data/pinocchio_dh.py`, which builds each arm in Pinocchio from that file's DH
 //! table and inertial data alone and writes its derivatives at the file's states.
 //!
-//! Run from the repository root: `cargo run -p robots --example dh_fixtures` (writes
-//! into `tests/data/`; a directory as the first argument writes there instead).
+//! Run: `cargo run -p dyngen-tools --bin dh_fixtures` (writes into `tests/data/`; a
+//! directory as the first argument writes there instead).
 //!
 //! Each DH table is typed here from the robot's `dynamics!` block (lengths from its
 //! `sample_params()`), in the toolbox's way: a revolute joint's constant angle is its
@@ -16,9 +16,9 @@
 //! generated `model()` (angles to 1e-15, the rest exactly), so a typing slip here
 //! cannot pass for a difference in the generated code.
 //!
-//! States: 50 per arm from SplitMix64 with a fixed seed per arm; revolute q uniform in
-//! [−π, π), prismatic q in the stroke the tests use (`tests/tests/derivatives.rs`), q̇ and
-//! q̈ in [−2, 2). tau, M, g and Cqd are dyngen's generated `inverse_dynamics`,
+//! States: 50 per arm from SplitMix64 with a fixed seed per arm
+//! (`dyngen_tests::random_state`); revolute q uniform in [−π, π), prismatic q in the
+//! stroke the tests use (`tests/tests/derivatives.rs`), q̇ and q̈ in [−2, 2). tau, M, g and Cqd are dyngen's generated `inverse_dynamics`,
 //! `mass_matrix`, `gravity` and `coriolis_vector` (not outside values: the Python script
 //! checks that Pinocchio reproduces them). No motor inertia or friction (these arms have
 //! none): Jm = 0, G = 1, B = 0, Tc = [0, 0]. Numbers are written in Rust's shortest
@@ -26,13 +26,10 @@
 
 use dyngen::nalgebra::SMatrix;
 use dyngen::{Dynamics, JointKind};
+use dyngen_tests::{random_state, SplitMix64};
 use robots::{anthropomorphic, curved_wrist, cylindrical, planar2r, scara};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt::Write as _;
-
-#[path = "../benches/support/states.rs"]
-mod states;
-use states::Rng;
 
 const STATES: usize = 50;
 
@@ -176,6 +173,9 @@ fn write<R: Dynamics<N, K>, const N: usize, const K: usize>(
     let mut out = String::new();
     out.push_str("{\n \"schema\": \"rtb-dh-oracle/1\",\n");
     writeln!(out, " \"model\": \"{name}\",").unwrap();
+    // The program's path as the committed fixtures record it (the `_pinocchio_dh.json`
+    // files written from them hold their sha256): kept, so that a run writes them
+    // again byte for byte.
     out.push_str(
         " \"source\": \"robots/examples/dh_fixtures.rs: the DH table and sample_params() \
          of robots::",
@@ -227,19 +227,10 @@ fn write<R: Dynamics<N, K>, const N: usize, const K: usize>(
         out.push_str(if i + 1 < N { ",\n" } else { "\n" });
     }
     out.push_str(" ],\n \"states\": [\n");
-    let kinds: Vec<JointKind> = table
-        .iter()
-        .map(|r| {
-            if r.prismatic {
-                JointKind::Prismatic
-            } else {
-                JointKind::Revolute
-            }
-        })
-        .collect();
-    let mut rng = Rng(seed);
+    // The model's joint kinds, which the checks above found equal to the table's.
+    let mut rng = SplitMix64(seed);
     for s in 0..STATES {
-        let [q, qd, qdd] = rng.state::<N>(&kinds, stroke);
+        let (q, qd, qdd) = random_state::<N>(&model, &mut rng, stroke);
         out.push_str("  {\"q\": ");
         list(&mut out, q.iter().copied());
         out.push_str(", \"qd\": ");

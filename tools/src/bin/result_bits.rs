@@ -7,9 +7,10 @@
 //! the others' hash of its own run under `DYNGEN_CPU=baseline`, and that the copies'
 //! hash differs from that run's where a robot has copies.
 //!
-//!     cargo run -p robots --example result_bits
+//!     cargo run -p dyngen-tools --bin result_bits
 
 use dyngen::nalgebra::SVector;
+use dyngen::test_kit::SplitMix64;
 use dyngen::Derivatives;
 use std::collections::BTreeSet;
 
@@ -20,13 +21,9 @@ fn hash<R: Derivatives<N, K>, const N: usize, const K: usize>(
     copies: &[&str],
 ) -> (u64, u64, BTreeSet<&'static str>) {
     let a = R::coefficients(p);
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
-    };
+    // Every entry of q, q̇ and q̈ uniform in [−3, 3), the same states for every build.
+    let mut rng = SplitMix64(1);
+    let mut next = || rng.uniform(-3.0, 3.0);
     let mut h = [0xcbf2_9ce4_8422_2325u64; 2];
     let mut hashed = BTreeSet::new();
     let mut eat = |name: &'static str, xs: &[f64]| {

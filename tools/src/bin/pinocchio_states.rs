@@ -9,7 +9,7 @@
 //!   `panda_joint7` (`robots::PandaUrdf`) with the URDF's own inertias
 //!   (`PandaUrdfParams::default()`), N = 7.
 //!
-//! Run: `cargo run --release -p robots --example pinocchio_states -- [--robot
+//! Run: `cargo run --release -p dyngen-tools --bin pinocchio_states -- [--robot
 //! Stanford|PandaUrdf] [states.csv]` (without a path it writes to standard output).
 //!
 //! One header line, then one line per state with 6 N + 7 N² columns (Stanford: 288,
@@ -37,23 +37,20 @@
 //! name. Numbers are printed in Rust's shortest round-trip form, so they are read back
 //! exactly.
 //!
-//! The 64 states are the ring `benches/dynamics.rs` times for the same robot (same
-//! generator, seed, ranges and order of draws): revolute angles in [−π, π), prismatic
+//! The 64 states are the ring `robots/benches/dynamics.rs` times for the same robot
+//! (`dyngen_tests::random_state` from `BENCHMARK_SEED`, the same ranges): revolute angles in [−π, π), prismatic
 //! joints in the robot's stroke (Stanford's joint 3: [0.3, 1.3) m; the Panda has none),
 //! rates and accelerations in [−2, 2).
 
-use dyngen::{Derivatives, JointKind};
+use dyngen::Derivatives;
+use dyngen_tests::{random_state, SplitMix64, BENCHMARK_SEED};
 use robots::stanford::{rtb_params, Stanford};
 use robots::{PandaUrdf, PandaUrdfParams};
 use std::fmt::Write as _;
 
-#[path = "../benches/support/states.rs"]
-mod states;
-use states::{Rng, SEED};
-
-/// The size of `benches/dynamics.rs`'s ring (its seed and generator are shared).
+/// The size of `robots/benches/dynamics.rs`'s ring (its seed and generator are shared).
 const STATES: usize = 64;
-/// The prismatic strokes `benches/dynamics.rs` gives these robots; keep in sync.
+/// The prismatic strokes `robots/benches/dynamics.rs` gives these robots; keep in sync.
 const STANFORD_STROKE: (f64, f64) = (0.3, 1.3);
 const PANDA_URDF_STROKE: (f64, f64) = (0.0, 0.0);
 
@@ -73,8 +70,7 @@ fn states<R: Derivatives<N, K>, const N: usize, const K: usize>(
     );
     let model = R::model(params);
     let a = R::coefficients(params);
-    let kinds: Vec<JointKind> = model.links.iter().map(|l| l.kind).collect();
-    assert_eq!(kinds.len(), N);
+    assert_eq!(model.links.len(), N);
 
     let mut out = String::new();
     let mut header: Vec<String> = Vec::new();
@@ -89,9 +85,9 @@ fn states<R: Derivatives<N, K>, const N: usize, const K: usize>(
     out += &header.join(",");
     out.push('\n');
 
-    let mut rng = Rng(SEED);
+    let mut rng = SplitMix64(BENCHMARK_SEED);
     for _ in 0..STATES {
-        let [q, qd, qdd] = rng.state::<N>(&kinds, stroke);
+        let (q, qd, qdd) = random_state::<N>(&model, &mut rng, stroke);
         let tau = R::inverse_dynamics(&q, &qd, &qdd, &a);
         let g = R::gravity(&q, &a);
         let c = R::coriolis_vector(&q, &qd, &a);

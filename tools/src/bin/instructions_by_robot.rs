@@ -2,14 +2,15 @@
 //! (the difference of a run with `calls` calls and one with none, divided by `calls`):
 //!
 //! ```sh
-//! cargo build --release -p robots --example instructions_by_robot
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instructions_by_robot Ur5Urdf inverse_dynamics 100000
+//! cargo build --release -p dyngen-tools --bin instructions_by_robot
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/instructions_by_robot Ur5Urdf inverse_dynamics 100000
 //! ```
 //!
 //! Used to compare the URDF arms with the same arms' DH models (BENCHMARKS.md); the
 //! states are a fixed ring of 64, the same for every robot of a size.
 
 use dyngen::nalgebra::SVector;
+use dyngen::test_kit::SplitMix64;
 use dyngen::Dynamics;
 use std::hint::black_box;
 
@@ -20,18 +21,12 @@ fn run<R: Dynamics<N, K>, const N: usize, const K: usize>(
 ) -> f64 {
     type V<const N: usize> = SVector<f64, N>;
     let a = R::coefficients(params);
-    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut rng = SplitMix64(1);
     let states: Vec<(V<N>, V<N>, V<N>)> = (0..64)
         .map(|_| {
-            let q = V::<N>::from_fn(|_, _| 3.0 * next());
-            let qd = V::<N>::from_fn(|_, _| 2.0 * next());
-            let qdd = V::<N>::from_fn(|_, _| 5.0 * next());
+            let q = V::<N>::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+            let qd = V::<N>::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+            let qdd = V::<N>::from_fn(|_, _| rng.uniform(-5.0, 5.0));
             (q, qd, qdd)
         })
         .collect();

@@ -1,10 +1,10 @@
 //! Instructions per call of the generated Stanford functions, for callgrind:
 //!
 //! ```sh
-//! cargo build --release -p robots --example instructions
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect='instructions::measured::inverse_dynamics' target/release/examples/instructions inverse_dynamics 100000
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instructions inverse_dynamics 0
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instructions inverse_dynamics 100000
+//! cargo build --release -p dyngen-tools --bin instructions
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect='instructions::measured::inverse_dynamics' target/release/instructions inverse_dynamics 100000
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/instructions inverse_dynamics 0
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/instructions inverse_dynamics 100000
 //! ```
 //!
 //! The first total ("Collected : …") divided by the number of calls is the cost of one
@@ -14,6 +14,7 @@
 //! fixed ring of 64, as in the benchmark.
 
 use dyngen::nalgebra::SVector;
+use dyngen::test_kit::SplitMix64;
 use robots::stanford::{rtb_params, Stanford};
 use std::hint::black_box;
 
@@ -27,19 +28,13 @@ fn main() {
     };
     let calls: usize = calls.parse().expect("a number of calls");
     let a = Stanford::coefficients(&rtb_params());
-    // A deterministic ring of states (xorshift), the same in both runs.
-    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    // A seeded ring of states, the same in both runs.
+    let mut rng = SplitMix64(1);
     let states: Vec<(V, V, V)> = (0..64)
         .map(|_| {
-            let q = V::from_fn(|_, _| 3.0 * next());
-            let qd = V::from_fn(|_, _| 2.0 * next());
-            let qdd = V::from_fn(|_, _| 5.0 * next());
+            let q = V::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+            let qd = V::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+            let qdd = V::from_fn(|_, _| rng.uniform(-5.0, 5.0));
             (q, qd, qdd)
         })
         .collect();
