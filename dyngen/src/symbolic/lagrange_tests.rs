@@ -77,7 +77,7 @@ fn planar_2r_mass_matrix_is_the_textbook_closed_form() {
         let p = |name: &str| parameter(s, name);
         let (l1, d1, d2, m1, m2) = (p("l1"), p("d1"), p("d2"), p("m1"), p("m2"));
         let (izz1, izz2) = (p("Izz1"), p("Izz2"));
-        let c2 = l.var(l.c(1));
+        let c2 = l.var(l.cos_index(1));
         let two = l.rational(2, 1);
         let m22 = &izz2 + &(&m2 * &(&d2 * &d2));
         let m12 = &m22 + &(&(&(&m2 * &l1) * &d2) * &c2);
@@ -95,7 +95,12 @@ fn planar_2r_gravity_is_the_textbook_closed_form() {
         let (s, l) = (&t.setup, &t.setup.layout);
         let p = |name: &str| parameter(s, name);
         let (g0, l1, d1, d2, m1, m2) = (p("g0"), p("l1"), p("d1"), p("d2"), p("m1"), p("m2"));
-        let (s1, c1, s2, c2) = (l.var(l.s(0)), l.var(l.c(0)), l.var(l.s(1)), l.var(l.c(1)));
+        let (s1, c1, s2, c2) = (
+            l.var(l.sin_index(0)),
+            l.var(l.cos_index(0)),
+            l.var(l.sin_index(1)),
+            l.var(l.cos_index(1)),
+        );
         let c12 = &(&c1 * &c2) - &(&s1 * &s2);
         let g2 = &(&(&g0 * &m2) * &d2) * &c12;
         let g1 = &(&(&g0 * &(&(&m1 * &d1) + &(&m2 * &l1))) * &c1) + &g2;
@@ -118,7 +123,10 @@ fn pendulum_gravity_is_m_g_l_cos_q() {
         let (s, l) = (&t.setup, &t.setup.layout);
         let (g, len, m) = (parameter(s, "g"), parameter(s, "l"), parameter(s, "m"));
         assert_eq!(t.mass, vec![&m * &(&len * &len)]);
-        assert_eq!(t.gravity, vec![&(&(&m * &g) * &len) * &l.var(l.c(0))]);
+        assert_eq!(
+            t.gravity,
+            vec![&(&(&m * &g) * &len) * &l.var(l.cos_index(0))]
+        );
     });
 }
 
@@ -144,14 +152,14 @@ fn the_kinetic_energy_is_the_quadratic_form_of_m_and_m_dot_minus_2c_is_skew() {
             let t = terms(text);
             let l = &t.setup.layout;
             let n = l.n;
-            let qd = |i: usize| l.var(l.qd(i));
+            let qd = |i: usize| l.var(l.velocity_index(i));
             let mut quadratic = l.zero();
             for j in 0..n {
                 for k in 0..n {
                     let m = &t.mass[j * n + k];
                     assert_eq!(*m, t.mass[k * n + j], "M symmetric");
                     assert!(
-                        (0..n).all(|i| m.derivative(l.qd(i)).is_zero()),
+                        (0..n).all(|i| m.derivative(l.velocity_index(i)).is_zero()),
                         "M free of q̇"
                     );
                     quadratic = &quadratic + &(&(m * &qd(j)) * &qd(k));
@@ -182,10 +190,10 @@ fn evaluate(p: &Poly, l: &Layout, q: &[f64], qd: &[f64]) -> f64 {
     assert_eq!(l.tail, l.nvars(), "a description with numbers only");
     let mut values = vec![0.0; l.nvars()];
     for i in 0..l.n {
-        values[l.s(i)] = q[i].sin();
-        values[l.c(i)] = q[i].cos();
-        values[l.q(i)] = q[i];
-        values[l.qd(i)] = qd[i];
+        values[l.sin_index(i)] = q[i].sin();
+        values[l.cos_index(i)] = q[i].cos();
+        values[l.position_index(i)] = q[i];
+        values[l.velocity_index(i)] = qd[i];
     }
     p.into_iter()
         .map(|t| {

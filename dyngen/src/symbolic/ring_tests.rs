@@ -38,7 +38,14 @@ fn the_layout_orders_the_groups_then_the_tail() {
         assert_eq!(&names[..6], ["s1", "s2", "s3", "c1", "c2", "c3"]);
         assert_eq!(&names[l.tail..], ["x", "st", "ct"]);
         for (i, group) in GROUPS.iter().enumerate() {
-            let index = [l.s(1), l.c(1), l.q(1), l.qd(1), l.qdd(1), l.sg(1)][i];
+            let index = [
+                l.sin_index(1),
+                l.cos_index(1),
+                l.position_index(1),
+                l.velocity_index(1),
+                l.acceleration_index(1),
+                l.velocity_sign_index(1),
+            ][i];
             assert_eq!(l.names[index], format!("{group}2"));
         }
         assert_eq!(l.trig_pairs, vec![(l.tail + 1, l.tail + 2)]);
@@ -53,18 +60,23 @@ fn pythagoras_reduces_every_sine_to_degree_one() {
     in_session(|| {
         let l = layout();
         let sq = |v: usize| &l.var(v) * &l.var(v);
-        for (s, c) in [(l.s(0), l.c(0)), (l.s(1), l.c(1)), (l.tail + 1, l.tail + 2)] {
+        for (s, c) in [
+            (l.sin_index(0), l.cos_index(0)),
+            (l.sin_index(1), l.cos_index(1)),
+            (l.tail + 1, l.tail + 2),
+        ] {
             assert_eq!(l.reduce(&(&sq(s) + &sq(c))), l.one());
             assert_eq!(l.reduce(&sq(s)), &l.one() - &sq(c));
         }
         // s₁⁴ x = (1 − c₁²)² x.
         let x = l.var(l.tail);
-        let s4 = &(&sq(l.s(0)) * &sq(l.s(0))) * &x;
-        let expected = &(&(&l.one() - &sq(l.c(0))) * &(&l.one() - &sq(l.c(0)))) * &x;
+        let s4 = &(&sq(l.sin_index(0)) * &sq(l.sin_index(0))) * &x;
+        let expected =
+            &(&(&l.one() - &sq(l.cos_index(0))) * &(&l.one() - &sq(l.cos_index(0)))) * &x;
         assert_eq!(l.reduce(&s4), expected);
-        assert!(degree_in(&l.reduce(&s4), l.s(0)) == 0);
+        assert!(degree_in(&l.reduce(&s4), l.sin_index(0)) == 0);
         // A prismatic joint's variable squared stays as it is.
-        assert_eq!(l.reduce(&sq(l.q(2))), sq(l.q(2)));
+        assert_eq!(l.reduce(&sq(l.position_index(2))), sq(l.position_index(2)));
         assert_eq!(l.reduce(&l.zero()), l.zero());
     });
 }
@@ -76,7 +88,12 @@ fn pythagoras_reduces_every_sine_to_degree_one() {
 fn products_of_rotations_reduce_to_the_identities() {
     in_session(|| {
         let l = layout();
-        let (s1, c1, s2, c2) = (l.var(l.s(0)), l.var(l.c(0)), l.var(l.s(1)), l.var(l.c(1)));
+        let (s1, c1, s2, c2) = (
+            l.var(l.sin_index(0)),
+            l.var(l.cos_index(0)),
+            l.var(l.sin_index(1)),
+            l.var(l.cos_index(1)),
+        );
         let s12 = &(&s1 * &c2) + &(&c1 * &s2);
         let c12 = &(&c1 * &c2) - &(&s1 * &s2);
         assert_eq!(l.reduce(&(&(&s12 * &s12) + &(&c12 * &c12))), l.one());
@@ -87,7 +104,7 @@ fn products_of_rotations_reduce_to_the_identities() {
         // Every reduced product has each s_i of degree at most one.
         let p = l.reduce(&(&(&s12 * &s12) * &(&s1 * &s2)));
         assert!(
-            degree_in(&p, l.s(0)) <= 1 && degree_in(&p, l.s(1)) <= 1,
+            degree_in(&p, l.sin_index(0)) <= 1 && degree_in(&p, l.sin_index(1)) <= 1,
             "{p}"
         );
     });
@@ -100,17 +117,17 @@ fn products_of_rotations_reduce_to_the_identities() {
 fn the_derivative_in_q_follows_the_chain_rule() {
     in_session(|| {
         let l = layout();
-        let (s1, c1) = (l.var(l.s(0)), l.var(l.c(0)));
+        let (s1, c1) = (l.var(l.sin_index(0)), l.var(l.cos_index(0)));
         assert_eq!(l.d_dq(&s1, 0), c1);
         assert_eq!(l.d_dq(&c1, 0), &l.zero() - &s1);
         assert_eq!(l.d_dq(&s1, 1), l.zero());
         let two = l.rational(2, 1);
         assert_eq!(l.d_dq(&(&s1 * &c1), 0), &(&two * &(&c1 * &c1)) - &l.one());
-        let q3 = l.var(l.q(2));
+        let q3 = l.var(l.position_index(2));
         let x = l.var(l.tail);
         assert_eq!(l.d_dq(&(&(&q3 * &q3) * &x), 2), &(&two * &q3) * &x);
         // The joint rates are constants to ∂/∂q.
-        assert_eq!(l.d_dq(&l.var(l.qd(0)), 0), l.zero());
+        assert_eq!(l.d_dq(&l.var(l.velocity_index(0)), 0), l.zero());
     });
 }
 
@@ -123,10 +140,18 @@ fn vector_products() {
             |k: usize| -> V3 { std::array::from_fn(|i| if i == k { l.one() } else { l.zero() }) };
         assert_eq!(cross(&e(0), &e(1)), e(2));
         assert_eq!(cross(&e(1), &e(0)), [l.zero(), l.zero(), l.rational(-1, 1)]);
-        let a: V3 = [l.var(l.s(0)), l.var(l.q(2)), l.var(l.tail)];
-        let b: V3 = [l.var(l.c(1)), l.var(l.qd(0)), l.rational(3, 2)];
+        let a: V3 = [
+            l.var(l.sin_index(0)),
+            l.var(l.position_index(2)),
+            l.var(l.tail),
+        ];
+        let b: V3 = [
+            l.var(l.cos_index(1)),
+            l.var(l.velocity_index(0)),
+            l.rational(3, 2),
+        ];
         assert!(dot(&a, &cross(&a, &b)).is_zero());
-        assert_eq!(dot(&e(1), &a), l.var(l.q(2)));
+        assert_eq!(dot(&e(1), &a), l.var(l.position_index(2)));
         assert_eq!(add(&a, &b)[2], &l.var(l.tail) + &l.rational(3, 2));
     });
 }

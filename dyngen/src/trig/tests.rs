@@ -2,6 +2,7 @@
 //! the bits of the scalar path, the fallbacks, and the exactness of the reduction.
 
 use super::*;
+use crate::test_kit::SplitMix64 as Rng;
 
 fn ulps(a: f64, b: f64) -> u64 {
     if a == b {
@@ -18,23 +19,13 @@ fn ulps(a: f64, b: f64) -> u64 {
     (key(a) - key(b)).unsigned_abs()
 }
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 #[test]
 fn agrees_with_the_platform_to_one_ulp() {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = Rng(1);
     let mut worst = 0;
     for range in [1.0, 4.0, 10.0, 1e3, 1e6] {
         for _ in 0..200_000 {
-            let x = (2.0 * rng.next() - 1.0) * range;
+            let x = (2.0 * rng.unit() - 1.0) * range;
             let (s, c) = sin_cos_f64(x).expect("in range");
             worst = worst.max(ulps(s, x.sin())).max(ulps(c, x.cos()));
         }
@@ -74,8 +65,8 @@ fn pairs_agree_with_the_platform_to_one_ulp() {
     for range in [0.5, 4.0, 10.0, 1e3, 8e5] {
         for _ in 0..100_000 {
             let (a, b) = (
-                (2.0 * rng.next() - 1.0) * range,
-                (2.0 * rng.next() - 1.0) * range,
+                (2.0 * rng.unit() - 1.0) * range,
+                (2.0 * rng.unit() - 1.0) * range,
             );
             let ((sa, sb), (ca, cb)) = sin_cos_pair(a, b);
             for (x, s, c) in [(a, sa, ca), (b, sb, cb)] {
@@ -137,7 +128,7 @@ fn all_at_once_with_fallbacks() {
 #[test]
 fn all_at_once_any_length_beside_fallbacks() {
     let mut rng = Rng(0x0bad_5eed_1234_5678);
-    let x: [f64; 7] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * 10.0);
+    let x: [f64; 7] = core::array::from_fn(|_| (2.0 * rng.unit() - 1.0) * 10.0);
     let check = |s: &[f64], c: &[f64], x: &[f64]| {
         for i in 0..x.len() {
             assert!(ulps(s[i], x[i].sin()) <= 1 && ulps(c[i], x[i].cos()) <= 1);
@@ -185,7 +176,7 @@ fn all_at_once_every_length_same_bits_as_alone() {
     }
     let mut rng = Rng(0x0005_eed0_fa11_1e47);
     for _ in 0..2_000 {
-        let x: [f64; 9] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * 20.0);
+        let x: [f64; 9] = core::array::from_fn(|_| (2.0 * rng.unit() - 1.0) * 20.0);
         check::<1>(&x);
         check::<2>(&x);
         check::<3>(&x);
@@ -213,7 +204,7 @@ fn avx_fma_form() {
     let mut worst = 0;
     for range in [0.5, 4.0, 20.0, 1e3, 8e5] {
         for _ in 0..40_000 {
-            let x: [f64; 7] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * range);
+            let x: [f64; 7] = core::array::from_fn(|_| (2.0 * rng.unit() - 1.0) * range);
             let (s, c) = cpu.sin_cos_all(x);
             for k in 0..7 {
                 let (s1, c1) = cpu.sin_cos_all([x[k]]);
@@ -304,8 +295,8 @@ fn fast_two_sum_reduction_is_exact() {
     for range in [1.0, 10.0, 1e3, 8e5] {
         for _ in 0..100_000 {
             check([
-                (2.0 * rng.next() - 1.0) * range,
-                (2.0 * rng.next() - 1.0) * range,
+                (2.0 * rng.unit() - 1.0) * range,
+                (2.0 * rng.unit() - 1.0) * range,
             ]);
         }
     }
@@ -318,7 +309,7 @@ fn quads_equal_pairs() {
     let mut rng = Rng(0x1234_5678_9abc_def1);
     for range in [1.0, 100.0, 8e5] {
         for _ in 0..50_000 {
-            let x: [f64; 4] = core::array::from_fn(|_| (2.0 * rng.next() - 1.0) * range);
+            let x: [f64; 4] = core::array::from_fn(|_| (2.0 * rng.unit() - 1.0) * range);
             let (s, c) = sin_cos_quad(x);
             let ((s0, s1), (c0, c1)) = sin_cos_pair(x[0], x[1]);
             let ((s2, s3), (c2, c3)) = sin_cos_pair(x[2], x[3]);
