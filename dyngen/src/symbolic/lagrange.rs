@@ -16,7 +16,8 @@ use super::setup::JointPolys;
 /// need it (v·v, the components of v × ω, the products ω_a ω_b) before they are
 /// multiplied by parameters, and once more to the sum, where it finds nothing left
 /// to do (unless a parameter itself carries a sine or cosine). Reducing each link's
-/// whole T_i instead took 1.35 of the Panda's 1.9 s, against 0.4 s for its pieces.
+/// whole T_i instead would reduce products that are already large, several times the
+/// work.
 pub fn kinetic_energy(l: &Layout, joints: &[JointPolys], motion: &[LinkMotion]) -> Poly {
     let half = l.rational(1, 2);
     let two = l.rational(2, 1);

@@ -211,9 +211,9 @@ fn contains_pi(e: &Expr) -> bool {
 /// a revolute DH joint whose θ_i = q_i + o has o without a parameter and not a
 /// multiple of π/2. The dynamics in θ_i are those of the arm without the offset (θ̇_i =
 /// q̇_i), so the derivation uses s_i = sin θ_i, c_i = cos θ_i, and sin o, cos o never
-/// multiply the polynomials: expanding cos(q + o) = c cos o − s sin o with rational
-/// cos o, sin o of denominators near 2⁵⁵ made a seven-joint arm's kinetic energy 5×
-/// slower to derive. Multiples of π/2 stay exact (they only swap and negate s_i, c_i).
+/// multiply the polynomials: expanded, cos(q + o) = c cos o − s sin o would carry
+/// rational cos o, sin o with denominators near 2⁵⁵ into every product of the kinetic
+/// energy. Multiples of π/2 stay exact (they only swap and negate s_i, c_i).
 pub fn absorbed_offset(spec: &RobotSpec, i: usize) -> Option<f64> {
     let j = &spec.joints[i];
     if spec.convention == Convention::General
