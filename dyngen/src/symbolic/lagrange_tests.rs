@@ -7,6 +7,7 @@ use super::*;
 use crate::model::{JointKind, Link, Model};
 use crate::numeric;
 use crate::symbolic::setup::{setup, Setup, TailVar};
+use crate::symbolic::test_arms::PLANAR_2R;
 use crate::symbolic::{kinematics, session};
 use crate::test_kit::{random_inertia, relative_error, SplitMix64};
 
@@ -14,21 +15,6 @@ use crate::test_kit::{random_inertia, relative_error, SplitMix64};
 fn in_session(f: impl FnOnce() + Send + 'static) {
     session::with_symbolica(f).expect("the Symbolica session");
 }
-
-/// The planar 2R arm of docs/derivation.md (`robots::planar2r`): gravity g₀ along −y₀,
-/// the centre of mass of link i on its x axis at d_i from joint i.
-const PLANAR_2R: &str = "
-    robot Planar2R {
-        gravity: [0, -g0, 0],
-        joints: [
-            revolute { theta: q1, d: 0, a: l1, alpha: 0 },
-            revolute { theta: q2, d: 0, a: l2, alpha: 0 },
-        ],
-        links: [
-            { mass: m1, com: [d1 - l1, 0, 0], inertia: diag(Ixx1, Iyy1, Izz1) },
-            { mass: m2, com: [d2 - l2, 0, 0], inertia: diag(Ixx2, Iyy2, Izz2) },
-        ],
-    }";
 
 /// The stage-1 setup of a description, with its T, U, M (row-major) and g.
 struct Terms {

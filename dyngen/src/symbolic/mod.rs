@@ -43,6 +43,8 @@ mod regroup;
 mod ring;
 pub mod session;
 mod setup;
+#[cfg(test)]
+mod test_arms;
 pub mod text;
 mod timing;
 mod verify;

@@ -141,7 +141,7 @@ fn sign(x: f64) -> f64 {
 
 /// The values of a₁ … a_K as `coefficients()` computes them: every term's exact
 /// coefficient rounded to `f64`, the tail variables from the parameter values.
-fn coefficient_values(d: &Derivation, value: &dyn Fn(&str) -> f64) -> Vec<f64> {
+pub(super) fn coefficient_values(d: &Derivation, value: &dyn Fn(&str) -> f64) -> Vec<f64> {
     let tail: Vec<f64> = d
         .tail
         .iter()

@@ -4,6 +4,7 @@
 
 use super::super::optimize::{Instr, Op, Program, Slot};
 use super::super::spec::Ratio;
+use super::super::test_arms::PLANAR_2R;
 use super::super::{derive, Budget, Derivation, PolyData, Term};
 use super::body::{by_coefficient, finish, rectangular, symmetric, var_ident, vector, Body};
 use super::derivatives::d_dvar;
@@ -31,20 +32,6 @@ const ARM: &str = "
         derivatives: true,
     }";
 
-/// The planar 2R arm, without derivatives.
-const PLANAR: &str = "
-    robot Planar {
-        gravity: [0, -g0, 0],
-        joints: [
-            revolute { theta: q1, d: 0, a: l1, alpha: 0 },
-            revolute { theta: q2, d: 0, a: l2, alpha: 0 },
-        ],
-        links: [
-            { mass: m1, com: [d1 - l1, 0, 0], inertia: diag(Ixx1, Iyy1, Izz1) },
-            { mass: m2, com: [d2 - l2, 0, 0], inertia: diag(Ixx2, Iyy2, Izz2) },
-        ],
-    }";
-
 fn derived(text: &str) -> Derivation {
     let spec = crate::syntax::parse_str(text).expect("valid").spec;
     derive(&spec, Budget::default()).expect("derives")
@@ -57,7 +44,7 @@ fn arm() -> &'static Derivation {
 
 fn planar() -> &'static Derivation {
     static PLANAR_DERIVATION: OnceLock<Derivation> = OnceLock::new();
-    PLANAR_DERIVATION.get_or_init(|| derived(PLANAR))
+    PLANAR_DERIVATION.get_or_init(|| derived(PLANAR_2R))
 }
 
 /// Every generated item of `d` as model `Arm`, parsed.

@@ -8,9 +8,10 @@ use crate::model::{self, JointKind, Link, Model};
 use crate::numeric;
 use crate::symbolic::optimize::Program;
 use crate::symbolic::ring::Poly;
-use crate::symbolic::setup::{self, TailVar};
+use crate::symbolic::setup;
 use crate::symbolic::spec::{Expr, JointSpec, RobotSpec};
-use crate::symbolic::{derive, session, Budget, Derivation, PolyData};
+use crate::symbolic::verify::coefficient_values;
+use crate::symbolic::{derive, session, Budget, Derivation};
 use nalgebra::{DMatrix, DVector};
 
 /// Standard DH: an RPR arm with a twist, an offset on θ₁ and a rotor on joint 3.
@@ -106,31 +107,6 @@ fn numeric_model(spec: &RobotSpec, value: &dyn Fn(&str) -> f64) -> Model {
         base: model::IDENTITY,
         tool: model::IDENTITY,
     }
-}
-
-/// a₁ … a_K at the parameter values.
-fn coefficient_values(d: &Derivation, value: &dyn Fn(&str) -> f64) -> Vec<f64> {
-    let tail: Vec<f64> = d
-        .tail
-        .iter()
-        .map(|t| match t {
-            TailVar::Param(p) => value(p),
-            TailVar::Sin(e) => e.eval(value, 0.0).sin(),
-            TailVar::Cos(e) => e.eval(value, 0.0).cos(),
-            TailVar::Pi => std::f64::consts::PI,
-        })
-        .collect();
-    let poly = |p: &PolyData| -> f64 {
-        p.terms
-            .iter()
-            .map(|t| {
-                t.vars
-                    .iter()
-                    .fold(t.coeff.to_f64(), |x, &(v, e)| x * tail[v].powi(e.into()))
-            })
-            .sum()
-    };
-    d.coefficients.iter().map(poly).collect()
 }
 
 /// State k: q, q̇, q̈ spread over (−1.5, 1.5) (prismatic positions halved).
