@@ -187,12 +187,8 @@ fn standard_motion(engine: &mut Engine, parent: &FrameMotion, joint: &Joint) -> 
         let qddz = engine.scale(qdd, &z);
         engine.vector_sum(v_dot, &qddz)
     };
-    let mut vd = engine.rotate_transpose(r, &v_dot_in);
-    let tangential = engine.cross(&wd, offset);
-    let wr = engine.cross(&w, offset);
-    let centripetal = engine.cross(&w, &wr);
-    vd = engine.vector_sum(&vd, &tangential);
-    vd = engine.vector_sum(&vd, &centripetal);
+    let rotated = engine.rotate_transpose(r, &v_dot_in);
+    let mut vd = point_acceleration(engine, &rotated, &wd, &w, offset);
     if !revolute {
         // 2 q̇ ω_i × Rᵀz.
         let rz: GradedVector = [r[2][0].clone(), r[2][1].clone(), r[2][2].clone()];
@@ -226,11 +222,7 @@ fn modified_motion(engine: &mut Engine, parent: &FrameMotion, joint: &Joint) -> 
     } = *joint;
     let z = unit_z(engine);
     // v̇_i = Rᵀ(v̇ + ω̇ × p + ω × (ω × p)) [+ 2 ω_i × q̇ z + q̈ z].
-    let tangential = engine.cross(omega_dot, offset);
-    let wp = engine.cross(omega, offset);
-    let centripetal = engine.cross(omega, &wp);
-    let t = engine.vector_sum(v_dot, &tangential);
-    let t = engine.vector_sum(&t, &centripetal);
+    let t = point_acceleration(engine, v_dot, omega_dot, omega, offset);
     let mut vd = engine.rotate_transpose(r, &t);
     let mut w = engine.rotate_transpose(r, omega);
     let mut wd = engine.rotate_transpose(r, omega_dot);
@@ -257,6 +249,22 @@ fn modified_motion(engine: &mut Engine, parent: &FrameMotion, joint: &Joint) -> 
     }
 }
 
+/// The acceleration of a point p of a rigid body from that of its frame's origin:
+/// v̇ + ω̇ × p + ω × (ω × p).
+fn point_acceleration(
+    engine: &mut Engine,
+    v_dot: &GradedVector,
+    omega_dot: &GradedVector,
+    omega: &GradedVector,
+    p: &GradedVector,
+) -> GradedVector {
+    let tangential = engine.cross(omega_dot, p);
+    let wp = engine.cross(omega, p);
+    let centripetal = engine.cross(omega, &wp);
+    let sum = engine.vector_sum(v_dot, &tangential);
+    engine.vector_sum(&sum, &centripetal)
+}
+
 /// The link's force F = m v̇_c, v̇_c = v̇ + ω̇ × c + ω × (ω × c), and its moment about
 /// the frame's origin, N + c × F with Euler's N = I_c ω̇ + ω × I_c ω.
 fn link_wrench(
@@ -276,11 +284,7 @@ fn link_wrench(
     ];
     let inertia: [Graded; 6] = std::array::from_fn(|k| engine.lift(&j.inertia[k]));
     let mass = engine.lift(&j.mass);
-    let tangential = engine.cross(wd, &com);
-    let wc = engine.cross(w, &com);
-    let centripetal = engine.cross(w, &wc);
-    let vc = engine.vector_sum(vd, &tangential);
-    let vc = engine.vector_sum(&vc, &centripetal);
+    let vc = point_acceleration(engine, vd, wd, w, &com);
     let force = engine.scale(&mass, &vc);
     let iwd = engine.inertia_times(&inertia, wd);
     let iw = engine.inertia_times(&inertia, w);
