@@ -387,7 +387,7 @@ impl Model {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use nalgebra::{Matrix4, Vector3, Vector4};
 
@@ -504,9 +504,11 @@ mod tests {
             .collect()
     }
 
-    /// The general chain multiplied out directly: Π origin_i·Rot(axis_i, q_i) or
-    /// Π origin_i·Trans(q_i·axis_i).
-    fn general_frames(m: &Model, q: &[f64]) -> Vec<Matrix4<f64>> {
+    /// The link frames of a general model multiplied out directly, independently of
+    /// the joint transforms under test: ⁰T_i = Π origin_k·Rot(axis_k, q_k) (nalgebra's
+    /// axis–angle rotation) or Π origin_k·Trans(q_k·axis_k).
+    pub(crate) fn general_frames(m: &Model, q: &[f64]) -> Vec<Matrix4<f64>> {
+        assert_eq!(m.convention, Convention::General);
         let mut t = Matrix4::identity();
         m.links
             .iter()

@@ -388,6 +388,33 @@ pub fn json_vector<const N: usize>(v: &serde_json::Value) -> SVector<f64, N> {
     SVector::from_column_slice(&xs)
 }
 
+/// One state of a Pinocchio URDF fixture (tests/data/README.md): the inputs q, q̇, q̈
+/// and Pinocchio's τ, M, g and C q̇ there.
+pub struct PinocchioState<const N: usize> {
+    pub q: SVector<f64, N>,
+    pub qd: SVector<f64, N>,
+    pub qdd: SVector<f64, N>,
+    pub tau: SVector<f64, N>,
+    pub m: SMatrix<f64, N, N>,
+    pub g: SVector<f64, N>,
+    pub c: SVector<f64, N>,
+}
+
+impl<const N: usize> PinocchioState<N> {
+    /// The state `s` of a fixture's `states` array.
+    pub fn read(s: &serde_json::Value) -> Self {
+        PinocchioState {
+            q: json_vector(&s["q"]),
+            qd: json_vector(&s["qd"]),
+            qdd: json_vector(&s["qdd"]),
+            tau: json_vector(&s["tau"]),
+            m: json_matrix(&s["M"]),
+            g: json_vector(&s["g"]),
+            c: json_vector(&s["c"]),
+        }
+    }
+}
+
 /// A fixture's JSON array of rows as an N×N matrix.
 pub fn json_matrix<const N: usize>(v: &serde_json::Value) -> SMatrix<f64, N, N> {
     let rows = v.as_array().expect("rows");

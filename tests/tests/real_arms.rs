@@ -7,7 +7,7 @@
 
 use dyngen::{numeric, Derivatives};
 use dyngen_macros::dynamics;
-use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, relative_error};
+use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, relative_error, PinocchioState};
 use nalgebra::{DMatrix, SMatrix};
 
 dynamics! {
@@ -43,17 +43,15 @@ fn against_pinocchio<R: Derivatives<N, K>, const N: usize, const K: usize>(
     let rel = |x: &[f64], y: &[f64]| relative_error(x, y, 0.0);
     let dm = |m: DMatrix<f64>| SMatrix::<f64, N, N>::from_column_slice(m.as_slice());
     for s in data["states"].as_array().expect("states") {
-        let (q, qd, qdd) = (
-            json_vector::<N>(&s["q"]),
-            json_vector::<N>(&s["qd"]),
-            json_vector::<N>(&s["qdd"]),
-        );
-        let (tau, m, g, c) = (
-            json_vector::<N>(&s["tau"]),
-            json_matrix::<N>(&s["M"]),
-            json_vector::<N>(&s["g"]),
-            json_vector::<N>(&s["c"]),
-        );
+        let PinocchioState {
+            q,
+            qd,
+            qdd,
+            tau,
+            m,
+            g,
+            c,
+        } = PinocchioState::<N>::read(s);
         let gen = &mut w.generated;
         let tau_gen = R::inverse_dynamics(&q, &qd, &qdd, &a);
         Worst::note(gen, "tau", rel(tau_gen.as_slice(), tau.as_slice()));

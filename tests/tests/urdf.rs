@@ -6,7 +6,7 @@
 
 use dyngen::{numeric, Convention, Dynamics};
 use dyngen_macros::dynamics;
-use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, relative_error};
+use dyngen_tests::{pinocchio_fixture, relative_error, PinocchioState};
 use nalgebra::{SMatrix, SVector};
 
 dynamics! {
@@ -56,17 +56,15 @@ fn against_pinocchio<R: Dynamics<N, K>, const N: usize, const K: usize>(
     assert!(states.len() >= 50);
     let (mut worst, mut worst_numeric) = (0.0f64, 0.0f64);
     for s in states {
-        let (q, qd, qdd) = (
-            json_vector::<N>(&s["q"]),
-            json_vector::<N>(&s["qd"]),
-            json_vector::<N>(&s["qdd"]),
-        );
-        let (tau, m, g, c) = (
-            json_vector::<N>(&s["tau"]),
-            json_matrix::<N>(&s["M"]),
-            json_vector::<N>(&s["g"]),
-            json_vector::<N>(&s["c"]),
-        );
+        let PinocchioState {
+            q,
+            qd,
+            qdd,
+            tau,
+            m,
+            g,
+            c,
+        } = PinocchioState::<N>::read(s);
         worst = worst
             .max(rel(&R::inverse_dynamics(&q, &qd, &qdd, &a), &tau))
             .max(rel(&R::mass_matrix(&q, &a), &m))

@@ -389,33 +389,9 @@ fn general_form_gives_the_dh_dynamics() {
     eprintln!("general form against DH: worst relative difference {worst:.1e}");
 }
 
-/// Link frames of a general model multiplied out directly, independently of
-/// [`joints`]: ⁰T_i = Π origin_k·Rot(axis_k, q_k) (nalgebra's axis–angle rotation) or
-/// Π origin_k·Trans(q_k·axis_k).
-fn direct_general_frames(m: &Model, q: &[f64]) -> Vec<Matrix4<f64>> {
-    use nalgebra::{Rotation3, Translation3, Unit};
-    assert_eq!(m.convention, Convention::General);
-    let mut t = Matrix4::identity();
-    m.links
-        .iter()
-        .zip(q)
-        .map(|(l, &qi)| {
-            let u = Vector3::from(l.axis);
-            let motion = match l.kind {
-                JointKind::Revolute => {
-                    Rotation3::from_axis_angle(&Unit::new_unchecked(u), qi).to_homogeneous()
-                }
-                JointKind::Prismatic => Translation3::from(u * qi).to_homogeneous(),
-            };
-            t = t * hom(&l.origin) * motion;
-            t
-        })
-        .collect()
-}
-
 /// Centre of mass (in frame {0}) and rotation of every link, from the direct frames.
 fn bodies(m: &Model, q: &[f64]) -> Vec<(Vector3<f64>, Matrix3<f64>)> {
-    direct_general_frames(m, q)
+    crate::model::tests::general_frames(m, q)
         .iter()
         .zip(&m.links)
         .map(|(t, l)| {
@@ -442,7 +418,7 @@ fn vee(rdot: &Matrix3<f64>, r: &Matrix3<f64>) -> Vector3<f64> {
 fn general_arm_kinematics() {
     let model = general_arm();
     for (q, _, _) in states(6, 10, 20) {
-        let direct = direct_general_frames(&model, &q);
+        let direct = crate::model::tests::general_frames(&model, &q);
         let fk = forward_kinematics(&model, &q).unwrap();
         for (a, b) in fk.iter().zip(&direct) {
             assert!((a - b).amax() < 1e-14, "{a}{b}");
