@@ -13,7 +13,7 @@
 //! Each p_t is then an exact rational combination of the a_k, so every entry becomes
 //! linear in a.
 
-use super::ring::{magnitude, Layout, Poly};
+use super::ring::{largest_magnitude, magnitude, subtract_scaled, Layout, Poly};
 use super::DeriveError;
 use std::collections::{BTreeMap, HashMap};
 use symbolica::prelude::*;
@@ -35,16 +35,6 @@ struct Row {
     pivot: usize,
     vec: Sparse,
     combo: Sparse,
-}
-
-fn axpy(y: &mut Sparse, f: &Rational, x: &Sparse) {
-    for (k, v) in x {
-        let e = y.entry(*k).or_insert_with(|| Q.zero());
-        *e = Q.sub(&*e, &Q.mul(f, v));
-        if Q.is_zero(e) {
-            y.remove(k);
-        }
-    }
 }
 
 /// Whether numerator and denominator are at most 10⁶: the integers of a coefficient
@@ -91,7 +81,7 @@ fn natural_scale(p: &Sparse, terms: &[(Vec<u16>, Rational)]) -> Rational {
 /// reduced by this one. The pivot changes no result (the coefficients and each p_t's
 /// combination of them are unique), only the size of the numbers on the way.
 fn pivot_of(x: &Sparse) -> usize {
-    let largest = x.values().map(magnitude).fold(0.0, f64::max);
+    let largest = largest_magnitude(x.values());
     let large = || x.iter().filter(|(_, v)| magnitude(v) >= 0.1 * largest);
     // A short pivot (a parameter's own integer coefficient) keeps the rows it reduces
     // short too: exact arithmetic on long rationals is where a regrouping spends its time.
@@ -149,13 +139,13 @@ fn new_coefficient(
     mu: Sparse,
     col_exps: &[Vec<u16>],
 ) -> (Poly, Sparse, Sparse) {
-    let largest = |v: &Sparse| v.values().map(magnitude).fold(0.0, f64::max);
+    let largest = |v: &Sparse| largest_magnitude(v.values());
     if largest(x) >= CONDITION * largest(original) {
         let scale = natural_scale(original, terms);
         let def = definition(l, terms.iter().map(|(e, c)| (e.as_slice(), c)), &scale);
         // p_t = scale·a_k, and the new row is x = scale·a_k − mu.
         let mut combo: Sparse = BTreeMap::from([(k, scale.clone())]);
-        axpy(&mut combo, &Q.one(), &mu);
+        subtract_scaled(&mut combo, &mu, &Q.one());
         (def, combo, BTreeMap::from([(k, scale)]))
     } else {
         let scale = x
@@ -201,9 +191,9 @@ pub fn regroup(
             let mut mu: Sparse = BTreeMap::new();
             for r in &rows {
                 if let Some(f) = x.get(&r.pivot).cloned() {
-                    axpy(&mut x, &f, &r.vec);
+                    subtract_scaled(&mut x, &r.vec, &f);
                     // x = p − Σ f r.vec  ⇒  p = x + Σ f combo
-                    axpy(&mut mu, &Q.neg(&f), &r.combo);
+                    subtract_scaled(&mut mu, &r.combo, &Q.neg(&f));
                 }
             }
             if x.is_empty() {

@@ -246,6 +246,28 @@ pub fn magnitude(c: &Rational) -> f64 {
     c.to_f64().abs()
 }
 
+/// The largest |v| of a row's exact entries (see [`magnitude`]); 0 for none.
+pub fn largest_magnitude<'a>(values: impl Iterator<Item = &'a Rational>) -> f64 {
+    values.map(magnitude).fold(0.0, f64::max)
+}
+
+/// x −= c y for sparse rows of exact rationals, dropping the entries that cancel.
+pub fn subtract_scaled<K: Ord + Clone>(
+    x: &mut std::collections::BTreeMap<K, Rational>,
+    y: &std::collections::BTreeMap<K, Rational>,
+    c: &Rational,
+) {
+    for (m, v) in y {
+        let e = x.get(m).cloned().unwrap_or_else(|| Q.zero());
+        let n = Q.sub(&e, &Q.mul(v, c));
+        if Q.is_zero(&n) {
+            x.remove(m);
+        } else {
+            x.insert(m.clone(), n);
+        }
+    }
+}
+
 /// A coefficient as an `i128` [`Ratio`]: exact when numerator and denominator fit,
 /// else the nearest `f64` (exactly, as a dyadic fraction), which is what the emitted
 /// code computes with anyway. Exact rationals with long numerators and denominators

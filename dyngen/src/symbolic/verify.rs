@@ -172,7 +172,7 @@ fn poly(p: &PolyData, vars: &[f64]) -> f64 {
 
 /// The robot as a numeric [`Model`] at the given parameter values, as the generated
 /// `model()` builds it.
-fn numeric_model(spec: &RobotSpec, value: &dyn Fn(&str) -> f64) -> Model {
+pub(super) fn numeric_model(spec: &RobotSpec, value: &dyn Fn(&str) -> f64) -> Model {
     let ev = |e: &Expr| e.eval(value, 0.0);
     Model {
         links: spec.joints.iter().map(|j| link(j, &ev)).collect(),

@@ -3,7 +3,9 @@
 //! invertible, and L(P) = A_P⁻¹ a, rounded to `i128` ratios.
 
 use super::graded::Monomial;
-use crate::symbolic::ring::{magnitude, ratio_of, Layout, Poly};
+use crate::symbolic::ring::{
+    largest_magnitude, magnitude, ratio_of, subtract_scaled, Layout, Poly,
+};
 use crate::syntax::spec::Ratio;
 use std::collections::BTreeMap;
 use symbolica::prelude::*;
@@ -91,19 +93,6 @@ fn pivot_key(order: u8, m: &Monomial) -> (u32, i64, Monomial) {
 /// A row of the elimination: a combination over monomials or over the a_k.
 type Row<K> = BTreeMap<K, Rational>;
 
-/// x −= c y, dropping the entries that cancel.
-fn subtract_scaled<K: Ord + Clone>(x: &mut Row<K>, y: &Row<K>, c: &Rational) {
-    for (m, v) in y {
-        let e = x.get(m).cloned().unwrap_or_else(|| Q.zero());
-        let n = Q.sub(&e, &Q.mul(v, c));
-        if Q.is_zero(&n) {
-            x.remove(m);
-        } else {
-            x.insert(m.clone(), n);
-        }
-    }
-}
-
 /// Gauss–Jordan on the rows a_k = Σ_ν A_kν ν in exact rationals (the sines and
 /// cosines of constant angles make long ones): per row, among the entries at least
 /// `threshold` of its largest (so that A_P⁻¹ stays of the size of A), the monomial
@@ -125,7 +114,7 @@ fn eliminate(l: &Layout, coefficients: &[Poly], order: u8, threshold: f64) -> Op
                 subtract_scaled(&mut combination, pivot_combination, &c);
             }
         }
-        let largest = row.values().map(magnitude).fold(0.0, f64::max);
+        let largest = largest_magnitude(row.values());
         let pivot = row
             .iter()
             .filter(|(_, v)| threshold == 0.0 || magnitude(v) >= threshold * largest)

@@ -4,13 +4,13 @@
 //! numeric ones and, solved for q̈, against the q̈ that inverse dynamics was given.
 
 use super::{forward_program, mass_program};
-use crate::model::{self, JointKind, Link, Model};
+use crate::model::JointKind;
 use crate::numeric;
 use crate::symbolic::optimize::Program;
 use crate::symbolic::ring::Poly;
 use crate::symbolic::setup;
-use crate::symbolic::spec::{Expr, JointSpec, RobotSpec};
-use crate::symbolic::verify::coefficient_values;
+use crate::symbolic::spec::RobotSpec;
+use crate::symbolic::verify::{coefficient_values, numeric_model};
 use crate::symbolic::{derive, session, Budget, Derivation};
 use nalgebra::{DMatrix, DVector};
 
@@ -83,30 +83,6 @@ fn parameter_values(spec: &RobotSpec) -> Vec<(String, f64)> {
         .enumerate()
         .map(|(i, p)| (p, 0.5 + ((i + 1) as f64 * 0.618_034).fract()))
         .collect()
-}
-
-/// The arm as a numeric [`Model`] at the parameter values (DH rows only).
-fn numeric_model(spec: &RobotSpec, value: &dyn Fn(&str) -> f64) -> Model {
-    let ev = |e: &Expr| e.eval(value, 0.0);
-    let link = |j: &JointSpec| Link {
-        kind: j.kind,
-        theta: ev(&j.theta),
-        d: ev(&j.d),
-        a: ev(&j.a),
-        alpha: ev(&j.alpha),
-        mass: ev(&j.mass),
-        com: [ev(&j.com[0]), ev(&j.com[1]), ev(&j.com[2])],
-        inertia: std::array::from_fn(|k| ev(&j.inertia[k])),
-        rotor_inertia: j.rotor.as_ref().map_or(0.0, ev),
-        ..Link::default()
-    };
-    Model {
-        links: spec.joints.iter().map(link).collect(),
-        gravity: std::array::from_fn(|k| ev(&spec.gravity[k])),
-        convention: spec.convention,
-        base: model::IDENTITY,
-        tool: model::IDENTITY,
-    }
 }
 
 /// State k: q, q̇, q̈ spread over (−1.5, 1.5) (prismatic positions halved).
