@@ -7,7 +7,7 @@
 
 use dyngen::{numeric, Derivatives};
 use dyngen_macros::dynamics;
-use dyngen_tests::{json_matrix, json_vector, pinocchio_fixture, relative_error, PinocchioState};
+use dyngen_tests::{json_matrix, pinocchio_fixture, relative_error, PinocchioState};
 use nalgebra::{DMatrix, SMatrix};
 
 dynamics! {
